@@ -1,0 +1,49 @@
+# stairnet_ros front door. `make demo` and `make test` do all set-up on a fresh Debian 12 machine.
+SHELL := /bin/bash
+# catkin and rostest need Debian's python3, not a pyenv one earlier in PATH.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export PYTHONDONTWRITEBYTECODE := 1
+
+WS       := build/ws
+JOBS     ?= 2
+SANITIZE ?= 0
+CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+               -DCATKIN_ENABLE_TESTING=ON
+
+.PHONY: all deps build test demo bench eval format clean
+
+all: build
+
+deps:
+	@scripts/install_deps.sh
+
+$(WS)/src/stairnet_ros:
+	mkdir -p $(WS)/src
+	ln -sfn ../../.. $(WS)/src/stairnet_ros
+
+build: deps $(WS)/src/stairnet_ros
+	catkin_make -C $(WS) -j$(JOBS) $(CATKIN_ARGS)
+
+ifeq ($(SANITIZE),1)
+# The ROS-free core and its tests under AddressSanitizer + UndefinedBehaviorSanitizer.
+test: deps
+	cmake -S . -B build/sanitize -DSTAIRNET_CORE_ONLY=ON -DSTAIRNET_SANITIZE=ON \
+	      -DSTAIRNET_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	cmake --build build/sanitize -j$(JOBS)
+	cd build/sanitize && ctest --output-on-failure
+else
+test: build
+	@scripts/run_tests.sh $(WS) $(JOBS)
+endif
+
+demo: build
+	@scripts/demo.sh $(WS)
+
+bench: build
+	@scripts/bench.sh $(WS)
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf build

@@ -1,0 +1,47 @@
+# gtest suites: every directory test/<suite>/ with .cpp files (core, synth, geometry, ...) is one
+# binary stairnet_<suite>_tests. They need no ROS: they run under catkin's run_tests in the ROS
+# build and under plain ctest in the core-only (and sanitizer) build.
+# Benchmarks: bench/*.cpp is one Google Benchmark binary, stairnet_bench.
+set(STAIRNET_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/test/data)
+if(STAIRNET_CORE_ONLY)
+  find_package(GTest REQUIRED)
+  enable_testing()
+endif()
+
+function(stairnet_add_gtest_suite suite)
+  file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/${suite}/*.cpp)
+  if(NOT suite_sources)
+    return()
+  endif()
+  set(target stairnet_${suite}_tests)
+  if(STAIRNET_CORE_ONLY)
+    add_executable(${target} ${suite_sources})
+    target_link_libraries(${target} PRIVATE ${STAIRNET_CORE_LIBS} GTest::gtest_main)
+    add_test(NAME ${target} COMMAND ${target})
+  elseif(CATKIN_ENABLE_TESTING)
+    catkin_add_gtest(${target} ${suite_sources})
+    target_link_libraries(${target} ${STAIRNET_CORE_LIBS} gtest_main)
+  else()
+    return()
+  endif()
+  target_compile_definitions(${target} PRIVATE
+    STAIRNET_TEST_DATA_DIR="${STAIRNET_TEST_DATA_DIR}"
+    STAIRNET_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/${suite}
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/common)
+endfunction()
+
+foreach(suite core synth geometry)
+  stairnet_add_gtest_suite(${suite})
+endforeach()
+
+file(GLOB STAIRNET_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+if(STAIRNET_BUILD_BENCHMARKS AND STAIRNET_BENCH_SOURCES)
+  find_package(benchmark REQUIRED)
+  add_executable(stairnet_bench ${STAIRNET_BENCH_SOURCES})
+  target_link_libraries(stairnet_bench PRIVATE ${STAIRNET_CORE_LIBS} benchmark::benchmark_main)
+  target_include_directories(stairnet_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/common)
+  target_compile_definitions(stairnet_bench PRIVATE
+    STAIRNET_TEST_DATA_DIR="${STAIRNET_TEST_DATA_DIR}"
+    STAIRNET_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()

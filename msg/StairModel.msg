@@ -1,0 +1,43 @@
+# The stair seen in one frame (~stair_model) or tracked over frames (~tracked_stair_model).
+# header.stamp is the input image's stamp; header.frame_id is the frame of every 3D field (the
+# target frame when tf is available, otherwise the depth camera's optical frame).
+Header header
+
+# Stable id of a tracked stair (0 in per-frame models).
+uint32 stair_id
+# True when at least one stair line or stair surface was found.
+bool detected
+# Overall confidence, [0, 1].
+float32 confidence
+
+uint8 DIRECTION_UNKNOWN=0
+uint8 DIRECTION_ASCENDING=1
+uint8 DIRECTION_DESCENDING=2
+uint8 direction
+
+# True when header.frame_id's -z is gravity (from tf or the IMU); false when the geometry is in
+# the camera frame only.
+bool gravity_aligned
+
+# Geometry (metres), NaN when not estimated. Filled by the 3D stair model.
+uint32 step_count
+float32 mean_rise
+float32 mean_run
+float32 width
+float32 mean_rise_stddev
+float32 mean_run_stddev
+float32 distance_to_first_step
+# Stair frame: origin at the first nosing's centre, x along the climbing direction, z up.
+geometry_msgs/Pose stair_pose
+
+stairnet_ros/StairStep[] steps
+stairnet_ros/StairLine[] lines
+
+# Points in the riser/tread clouds of this frame.
+uint32 riser_point_count
+uint32 tread_point_count
+
+# Milliseconds: network forward pass, everything after it, and input stamp to publish.
+float32 inference_ms
+float32 postprocess_ms
+float32 latency_ms

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages that building, testing, the demo and the benchmarks need.
+# Idempotent: only missing packages are installed, and apt is not touched when none are.
+set -euo pipefail
+
+PACKAGES=(
+  # build tools and the ROS 1 build system
+  build-essential cmake catkin python3-catkin-pkg
+  # ROS 1 (Debian's own packages)
+  ros-core-dev libnodelet-dev libnodeletlib-dev libnodeletlib-tools python3-nodelet
+  libmessage-filters-dev libimage-transport-dev image-transport-tools libcv-bridge-dev
+  libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libtf2-sensor-msgs-dev
+  libpcl-ros-dev libpcl-conversions-dev libvisualization-msgs-dev librosbag-dev
+  python3-rosbag python3-rostest python3-roslaunch python3-rosmaster rviz
+  python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev
+  libdiagnostic-updater-dev
+  # the core library
+  libopencv-dev libpcl-dev libeigen3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # training, export and evaluation
+  python3-torch python3-onnx python3-opencv python3-numpy python3-tqdm python3-matplotlib
+  python3-pytest python3-yaml
+  # headless RViz screenshots
+  xvfb x11-apps imagemagick
+)
+
+missing=()
+for package in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PACKAGES[@]} system packages are present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO="sudo"
+fi
+echo "install_deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+$SUDO apt-get update
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
