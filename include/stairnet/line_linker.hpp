@@ -13,7 +13,9 @@ struct LinkerParams {
   float confidence_threshold = 0.75f;
   // 2. ... at most this many, highest confidence first.
   int max_cells = 50;
-  // 3. 8-connected groups smaller than this are dropped (single cells by default).
+  // 3. 8-connected groups smaller than this are dropped (single cells by default). Checked
+  //    after the merge step, so that a lone confident end cell of a short line that continues
+  //    another group's line still joins it; a lone cell that continues nothing is dropped.
   int min_group_cells = 2;
   // 5. Two groups merge when their left endpoints or their right endpoints are this close
   //    (and, so that the aligned ends of neighbouring parallel edges stay apart, no more than
@@ -23,6 +25,11 @@ struct LinkerParams {
   //    distance of each other at both groups (this also catches exactly parallel fits of one
   //    line, which have no intersection).
   float line_merge_distance = 6.0f;
+  // 2. (grouping) Two 8-neighbour cells join one group only when their segments come within
+  //    this distance of each other. Pieces of one line touch (distance ~0); the cells of two
+  //    parallel edges 12-16 px apart are often grid neighbours too (slanted lines cross rows),
+  //    and without this test they would be fitted as one line.
+  float cell_join_distance = 6.0f;
 };
 
 // Groups, fits (least squares y = kx + b over the cells' segment endpoints), merges and refits.
