@@ -22,9 +22,10 @@ endif()
 # ROS-free command-line tools: src/tools/<tool>/*.cpp becomes executable <tool>.
 file(GLOB STAIRNET_TOOL_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/*)
 foreach(tool_dir ${STAIRNET_TOOL_DIRS})
-  if(IS_DIRECTORY ${tool_dir})
+  # A tool directory without sources yet (work in progress) is skipped, not a configure error.
+  file(GLOB tool_sources CONFIGURE_DEPENDS ${tool_dir}/*.cpp)
+  if(IS_DIRECTORY ${tool_dir} AND tool_sources)
     get_filename_component(tool_name ${tool_dir} NAME)
-    file(GLOB tool_sources CONFIGURE_DEPENDS ${tool_dir}/*.cpp)
     add_executable(${tool_name} ${tool_sources})
     target_link_libraries(${tool_name} PRIVATE ${STAIRNET_CORE_LIBS})
     if(COMMAND catkin_package)

@@ -18,6 +18,8 @@ struct OnnxTensorInfo {
 struct OnnxSummary {
   std::map<std::string, std::string> metadata;
   int64_t opset = 0;
+  // The inputs that must be fed: graph inputs that are not also initializers (old exporters list
+  // every weight as an input).
   std::vector<OnnxTensorInfo> inputs;
   std::vector<OnnxTensorInfo> outputs;
 };

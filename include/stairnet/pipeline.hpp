@@ -79,6 +79,10 @@ class PostProcessor {
   std::vector<CellSegment> type_cells_;
   std::vector<StairLine> type_lines_;
   cv::Mat depth_sized_mask_;
+  // The mask for the clouds when compute_class_mask is off, and the colour image resampled to the
+  // depth resolution when the two differ.
+  cv::Mat cloud_mask_;
+  cv::Mat depth_sized_image_;
 };
 
 // Model + preprocessing + post-processing. Not thread-safe: one Pipeline per thread.

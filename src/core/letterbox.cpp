@@ -1,0 +1,127 @@
+#include "stairnet/letterbox.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+namespace stairnet {
+
+Letterbox::Letterbox(cv::Size image_size, int input_size)
+    : image_size_(image_size), input_size_(input_size) {
+  if (image_size.width <= 0 || image_size.height <= 0) {
+    throw std::invalid_argument("Letterbox: image size " + std::to_string(image_size.width) + "x" +
+                                std::to_string(image_size.height) + " is not positive");
+  }
+  if (input_size <= 0) {
+    throw std::invalid_argument("Letterbox: input size " + std::to_string(input_size) +
+                                " is not positive");
+  }
+  padded_side_ = std::max(image_size.width, image_size.height);
+  padding_ = {(padded_side_ - image_size.width) / 2, (padded_side_ - image_size.height) / 2};
+  scale_ = static_cast<double>(input_size) / padded_side_;
+}
+
+cv::Point2f Letterbox::imageToInput(cv::Point2f image_point) const {
+  return {static_cast<float>((image_point.x + padding_.x) * scale_),
+          static_cast<float>((image_point.y + padding_.y) * scale_)};
+}
+
+cv::Point2f Letterbox::inputToImage(cv::Point2f input_point) const {
+  return {static_cast<float>(input_point.x / scale_ - padding_.x),
+          static_cast<float>(input_point.y / scale_ - padding_.y)};
+}
+
+// cv::warpAffine addresses pixels by index (pixel i centred at i), whereas imageToInput uses
+// continuous coordinates (pixel i centred at i + 0.5): index = continuous - 0.5 on both sides.
+cv::Matx23d Letterbox::imageToInputTransform() const {
+  const double s = scale_;
+  return {s,   0.0, (padding_.x + 0.5) * s - 0.5,  //
+          0.0, s,   (padding_.y + 0.5) * s - 0.5};
+}
+
+cv::Matx23d Letterbox::inputToImageTransform() const {
+  const double inv = 1.0 / scale_;
+  return {inv, 0.0, 0.5 * inv - 0.5 - padding_.x,  //
+          0.0, inv, 0.5 * inv - 0.5 - padding_.y};
+}
+
+Preprocessor::Preprocessor(InputNormalization normalization) : normalization_(normalization) {
+  for (int channel = 0; channel < 3; ++channel) {
+    if (!(normalization.std[channel] != 0.0)) {
+      throw std::invalid_argument("Preprocessor: normalization std[" + std::to_string(channel) +
+                                  "] is zero");
+    }
+    // Same float arithmetic as the training code: (v * scale - mean) / std.
+    const auto scale = static_cast<float>(normalization.scale);
+    const auto mean = static_cast<float>(normalization.mean[channel]);
+    const auto std_dev = static_cast<float>(normalization.std[channel]);
+    for (int value = 0; value < 256; ++value) {
+      value_lut_[channel][value] = (static_cast<float>(value) * scale - mean) / std_dev;
+    }
+  }
+}
+
+const Letterbox& Preprocessor::run(const cv::Mat& image, ColorOrder order, int input_size,
+                                   cv::Mat& blob) {
+  if (image.empty()) throw std::invalid_argument("Preprocessor: the image is empty");
+  if (image.depth() != CV_8U) {
+    throw std::invalid_argument("Preprocessor: image type " + cv::typeToString(image.type()) +
+                                " is not supported (8-bit images only)");
+  }
+  const int expected_channels = order == ColorOrder::kGray ? 1 : 3;
+  if (image.channels() != expected_channels) {
+    throw std::invalid_argument("Preprocessor: image type " + cv::typeToString(image.type()) +
+                                " does not match colour order " +
+                                (order == ColorOrder::kGray  ? "gray (needs 1 channel)"
+                                 : order == ColorOrder::kRGB ? "RGB (needs 3 channels)"
+                                                             : "BGR (needs 3 channels)"));
+  }
+  letterbox_ = Letterbox(image.size(), input_size);
+
+  const cv::Mat* square = &image;
+  const cv::Point pad = letterbox_.padding();
+  const int side = letterbox_.paddedSide();
+  if (side != image.cols || side != image.rows) {
+    cv::copyMakeBorder(image, padded_, pad.y, side - image.rows - pad.y, pad.x,
+                       side - image.cols - pad.x, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+    square = &padded_;
+  }
+  const cv::Mat* resized = square;
+  if (side != input_size) {
+    cv::resize(*square, resized_, cv::Size(input_size, input_size), 0.0, 0.0, cv::INTER_LINEAR);
+    resized = &resized_;
+  }
+
+  const int blob_shape[] = {1, 3, input_size, input_size};
+  blob.create(4, blob_shape, CV_32F);
+
+  // Source channel feeding each network channel.
+  int source_channel[3] = {0, 0, 0};
+  if (order != ColorOrder::kGray) {
+    const bool image_is_rgb = order == ColorOrder::kRGB;
+    const bool swap = image_is_rgb != normalization_.network_expects_rgb;
+    for (int channel = 0; channel < 3; ++channel)
+      source_channel[channel] = swap ? 2 - channel : channel;
+  }
+  const int channels = resized->channels();
+  const size_t plane_size = static_cast<size_t>(input_size) * input_size;
+  float* planes[3];
+  for (int channel = 0; channel < 3; ++channel) {
+    planes[channel] = blob.ptr<float>() + channel * plane_size;
+  }
+  for (int y = 0; y < input_size; ++y) {
+    const uchar* row = resized->ptr<uchar>(y);
+    const size_t offset = static_cast<size_t>(y) * input_size;
+    for (int channel = 0; channel < 3; ++channel) {
+      const float* lut = value_lut_[channel].data();
+      const uchar* source = row + source_channel[channel];
+      float* out = planes[channel] + offset;
+      for (int x = 0; x < input_size; ++x) out[x] = lut[source[x * channels]];
+    }
+  }
+  return letterbox_;
+}
+
+}  // namespace stairnet
