@@ -1,0 +1,126 @@
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "stairnet/camera_intrinsics.hpp"
+
+namespace stairnet {
+namespace synth {
+
+// Relative to the camera: ascending = the camera stands on the lower floor facing up the
+// flight, descending = it stands on the upper landing facing down.
+enum class StairDirection { kAscending, kDescending };
+enum class MaterialKind { kWood, kStone, kCarpet, kConcrete, kTiles, kPaint };
+// Bright room, dim room, nearly dark room.
+enum class LightingLevel { kAmbient, kDim, kDark };
+
+const char* directionName(StairDirection direction);
+const char* materialName(MaterialKind kind);
+const char* lightingName(LightingLevel level);
+
+// A straight flight in the stair frame (x horizontal up the flight, y to the left, z up, origin
+// at the centre of step 1's nosing). Step k (1-based) has its nosing at x = (k-1)*run,
+// z = (k-1)*rise; its riser is the vertical face below that nosing, set back by `nosing`; its
+// tread is the horizontal face behind the nosing. The top of step N is the upper landing.
+struct StairShape {
+  int step_count = 5;
+  double rise = 0.17;
+  double run = 0.28;
+  double width = 1.2;
+  // Overhang of each tread beyond the riser below it (0 = none) and the tread board's thickness.
+  double nosing = 0.0;
+  double nosing_thickness = 0.03;
+  bool side_walls = true;
+  // Depth of the upper landing behind the top nosing, and of the lower floor in front of step
+  // 1's nosing; each ends at a wall (the camera side is open).
+  double landing_depth = 1.5;
+  double lower_floor_depth = 4.0;
+};
+
+struct MaterialSpec {
+  MaterialKind kind = MaterialKind::kConcrete;
+  cv::Vec3f color{0.6f, 0.6f, 0.6f};      // BGR albedo, 0..1
+  cv::Vec3f secondary{0.4f, 0.4f, 0.4f};  // second colour (grain, grout, mottling)
+  float scale = 0.3f;                     // pattern size in metres (plank width, tile side)
+  std::uint32_t seed = 1;
+};
+
+struct Appearance {
+  MaterialSpec stair;
+  MaterialSpec floor;
+  MaterialSpec walls;
+  MaterialSpec door;
+  MaterialSpec box;
+  LightingLevel lighting = LightingLevel::kAmbient;
+  // Unit vector from the surfaces towards the main light, stair frame.
+  Eigen::Vector3d light_direction{-0.3, 0.2, 0.93};
+  double ambient = 0.45;
+  double diffuse = 0.55;
+  // Brightness falls off as 1 / (1 + falloff * z^2) with the distance from the camera.
+  double light_falloff = 0.01;
+  double rgb_noise_sigma = 2.0;  // 8-bit levels
+  double blur_sigma = 0.6;       // pixels; 0 = no blur
+  double depth_noise_k = 2.0;    // sigma_z = 0.001 * k * z^2 (metres)
+};
+
+// The camera as a legged robot's head. The base is the point on the floor under the camera
+// ("odom" of a robot standing there): x = heading, z up.
+struct CameraPlacement {
+  double height = 0.6;     // optical centre above the floor under it, m
+  double pitch_deg = -20;  // positive looks up
+  double yaw_deg = 0;      // heading minus the walking direction along the stair axis
+  double roll_deg = 0;
+  double distance = 2.0;  // horizontal distance along the stair axis to the first nosing
+  double lateral = 0.0;   // stair-frame y of the camera
+};
+
+struct Distractors {
+  bool door = false;
+  double door_offset = 0.0;  // door centre along the far wall (stair-frame y)
+  double door_width = 0.9;
+  double door_height = 2.0;
+  bool box = false;
+  Eigen::Vector3d box_center{-1.0, 0.8, 0.0};  // centre of the box's bottom face, stair frame
+  Eigen::Vector3d box_size{0.4, 0.4, 0.4};
+  double box_yaw_deg = 0.0;
+};
+
+struct SceneParameters {
+  std::uint64_t seed = 0;  // the seed the parameters were drawn from (also seeds the noise)
+  StairShape stair;
+  StairDirection direction = StairDirection::kAscending;
+  CameraPlacement camera;
+  Appearance appearance;
+  Distractors distractors;
+  // Free floor beside the flight when it has open sides (side walls: 0), and the ceiling's
+  // height above the upper landing.
+  double side_clearance = 1.5;
+  double ceiling_height = 2.6;
+  PinholeIntrinsics intrinsics;
+};
+
+// The sampling ranges (issue 4). The sampler never leaves them; the tests check that it
+// does not.
+struct SceneRanges {
+  int min_steps = 2, max_steps = 12;
+  double min_rise = 0.10, max_rise = 0.22;
+  double min_run = 0.20, max_run = 0.40;
+  double min_width = 0.8, max_width = 3.0;
+  double max_nosing = 0.04;
+  double min_camera_height = 0.3, max_camera_height = 1.2;
+  double min_pitch_deg = -45.0, max_pitch_deg = 10.0;
+  double max_yaw_deg = 35.0;
+  double min_distance = 0.5, max_distance = 4.0;
+  double max_roll_deg = 3.0;
+  double probability_descending = 0.35;
+};
+
+// D435i colour camera at 640x480 (fx = fy = 615, principal point at the centre), or the same
+// field of view at another resolution.
+PinholeIntrinsics d435iColorIntrinsics(cv::Size size = {640, 480});
+
+}  // namespace synth
+}  // namespace stairnet

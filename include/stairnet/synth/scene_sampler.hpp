@@ -1,0 +1,17 @@
+#pragma once
+
+#include <cstdint>
+
+#include "stairnet/synth/scene_parameters.hpp"
+
+namespace stairnet {
+namespace synth {
+
+// Draws a random scene within `ranges`: flight, direction, room, camera (aimed roughly at the
+// flight, so that most frames show stairs), materials, lighting, sensor noise and distractors.
+// Deterministic: the same seed and ranges give the same parameters on any platform.
+SceneParameters sampleScene(std::uint64_t seed, const PinholeIntrinsics& intrinsics,
+                            const SceneRanges& ranges = {});
+
+}  // namespace synth
+}  // namespace stairnet

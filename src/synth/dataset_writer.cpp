@@ -1,0 +1,133 @@
+#include "stairnet/synth/dataset_writer.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "stairnet/synth/ground_truth_json.hpp"
+#include "stairnet/synth/output_files.hpp"
+#include "stairnet/synth/seeded_random.hpp"
+
+namespace stairnet {
+namespace synth {
+
+namespace {
+const char* const kFolders[] = {"images",       "depthes",  "segmentation", "labels",
+                                "ground_truth", "gt_masks", "gt_steps",     "gt_depth"};
+}  // namespace
+
+DatasetWriter::DatasetWriter(const DatasetOptions& options)
+    : options_(options), letterbox_(options.camera_size, options.input_size) {
+  if (options.out_dir.empty()) throw std::invalid_argument("DatasetWriter: no output folder");
+  for (const char* folder : kFolders) makeFolder(options.out_dir + "/" + folder);
+}
+
+std::string DatasetWriter::sampleName(long long index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06lld", index);
+  return name;
+}
+
+void DatasetWriter::letterbox(const SyntheticFrame& frame, cv::Mat& image, cv::Mat& depth8,
+                              cv::Mat& segmentation) const {
+  if (frame.bgr.size() != letterbox_.imageSize()) {
+    throw std::invalid_argument("DatasetWriter: frame is " + std::to_string(frame.bgr.cols) + "x" +
+                                std::to_string(frame.bgr.rows) + ", the dataset's camera is " +
+                                std::to_string(letterbox_.imageSize().width) + "x" +
+                                std::to_string(letterbox_.imageSize().height));
+  }
+  const cv::Point pad = letterbox_.padding();
+  const int side = letterbox_.paddedSide();
+  const cv::Size input(letterbox_.inputSize(), letterbox_.inputSize());
+  const int bottom = side - frame.bgr.rows - pad.y, right = side - frame.bgr.cols - pad.x;
+  const int shrink = letterbox_.inputSize() < side ? cv::INTER_AREA : cv::INTER_LINEAR;
+
+  cv::copyMakeBorder(frame.bgr, padded_, pad.y, bottom, pad.x, right, cv::BORDER_CONSTANT, 0);
+  cv::resize(padded_, image, input, 0, 0, shrink);
+
+  // Depth in metres (0 = none), then normalized to 8 bits.
+  if (options_.sensor_depth) {
+    frame.depth_mm.convertTo(depth_metres_, CV_32F, 0.001);
+  } else {
+    frame.clean_depth.copyTo(depth_metres_);
+  }
+  cv::min(depth_metres_, kDatasetDepthRange, depth_metres_);
+  cv::copyMakeBorder(depth_metres_, padded_, pad.y, bottom, pad.x, right, cv::BORDER_CONSTANT, 0);
+  // Sensor depth has holes (0): nearest neighbour keeps them from blending into valid depth.
+  // (INTER_NEAREST_EXACT samples at pixel centres, like INTER_AREA; INTER_NEAREST does not.)
+  cv::resize(padded_, depth_metres_, input, 0, 0,
+             options_.sensor_depth ? cv::INTER_NEAREST_EXACT : shrink);
+  depth_metres_.convertTo(depth8, CV_8U, 255.0 / kDatasetDepthRange);
+
+  static const std::uint8_t kGray[3] = {0, 128, 255};
+  gray_.create(frame.class_mask.size(), CV_8U);
+  for (int v = 0; v < gray_.rows; ++v) {
+    const std::uint8_t* classes = frame.class_mask.ptr<std::uint8_t>(v);
+    std::uint8_t* out = gray_.ptr<std::uint8_t>(v);
+    for (int u = 0; u < gray_.cols; ++u) out[u] = kGray[classes[u] < 3 ? classes[u] : 0];
+  }
+  cv::copyMakeBorder(gray_, padded_, pad.y, bottom, pad.x, right, cv::BORDER_CONSTANT, 0);
+  cv::resize(padded_, segmentation, input, 0, 0, cv::INTER_NEAREST_EXACT);
+}
+
+void DatasetWriter::writeSample(long long index, const SyntheticFrame& frame) {
+  const std::string name = sampleName(index);
+  const std::string& root = options_.out_dir;
+  letterbox(frame, image_, depth8_, segmentation_);
+  writeImage(root + "/images/" + name + ".jpg", image_,
+             {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality});
+  writeImage(root + "/depthes/" + name + ".png", depth8_);
+  writeImage(root + "/segmentation/" + name + ".png", segmentation_);
+
+  std::string labels;
+  char row[128];
+  for (const GroundTruthLine& line : frame.lines) {
+    cv::Point2f a = letterbox_.imageToInput(line.line.start);
+    cv::Point2f b = letterbox_.imageToInput(line.line.end);
+    if (a.x > b.x || (a.x == b.x && a.y > b.y)) std::swap(a, b);
+    std::snprintf(row, sizeof(row), "%d %.2f %.2f %.2f %.2f\n", static_cast<int>(line.line.type),
+                  a.x, a.y, b.x, b.y);
+    labels += row;
+  }
+  writeText(root + "/labels/" + name + ".txt", labels);
+
+  writeImage(root + "/gt_masks/" + name + ".png", frame.class_mask);
+  writeImage(root + "/gt_steps/" + name + ".png", frame.step_mask);
+  writeDepthMillimetres(root + "/gt_depth/" + name + ".png", frame.clean_depth);
+
+  FrameRecord record;
+  record.index = index;
+  record.letterbox = &letterbox_;
+  record.files = {{"image", "images/" + name + ".jpg"},
+                  {"depth", "depthes/" + name + ".png"},
+                  {"segmentation", "segmentation/" + name + ".png"},
+                  {"labels", "labels/" + name + ".txt"},
+                  {"class_mask", "gt_masks/" + name + ".png"},
+                  {"step_mask", "gt_steps/" + name + ".png"},
+                  {"clean_depth_mm", "gt_depth/" + name + ".png"}};
+  writeText(root + "/ground_truth/" + name + ".json", frameGroundTruthJson(frame, record));
+}
+
+std::uint64_t datasetSampleSeed(std::uint64_t seed, long long index) {
+  return deriveSeed(seed, static_cast<std::uint64_t>(index), 7);
+}
+
+void generateDataset(const DatasetOptions& options,
+                     const std::function<void(long long)>& progress) {
+  DatasetWriter writer(options);
+  FrameGenerator generator;
+  SyntheticFrame frame;
+  const PinholeIntrinsics intrinsics = d435iColorIntrinsics(options.camera_size);
+  for (long long i = 0; i < options.count; ++i) {
+    const long long index = options.start_index + i;
+    generator.generate(datasetSampleSeed(options.seed, index), intrinsics, frame);
+    writer.writeSample(index, frame);
+    if (progress) progress(i + 1);
+  }
+}
+
+}  // namespace synth
+}  // namespace stairnet

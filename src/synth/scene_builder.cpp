@@ -1,0 +1,147 @@
+#include <cmath>
+
+#include "stairnet/synth/scene.hpp"
+
+namespace stairnet {
+namespace synth {
+
+namespace {
+
+// The rectangle corner, corner + a, corner + a + b, corner + b; its normal is a x b.
+void addRectangle(std::vector<Face>& faces, const Eigen::Vector3d& corner, const Eigen::Vector3d& a,
+                  const Eigen::Vector3d& b, SurfaceClass surface, int step, MaterialSlot material) {
+  if (a.squaredNorm() <= 0.0 || b.squaredNorm() <= 0.0) return;
+  Face face;
+  face.corners = {corner, corner + a, corner + a + b, corner + b};
+  face.normal = a.cross(b).normalized();
+  face.offset = face.normal.dot(corner);
+  face.u_axis = a.normalized();
+  face.v_axis = b.normalized();
+  face.surface = surface;
+  face.step = static_cast<std::uint8_t>(step);
+  face.material = material;
+  faces.push_back(face);
+}
+
+// A box standing on z = bottom: four sides and the top (the bottom is never seen).
+void addBox(std::vector<Face>& faces, const Eigen::Vector3d& bottom_center,
+            const Eigen::Vector3d& size, double yaw_rad, MaterialSlot material) {
+  const Eigen::Matrix3d rotation =
+      Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double hx = 0.5 * size.x(), hy = 0.5 * size.y();
+  // Base corners counter-clockwise seen from above.
+  const std::array<Eigen::Vector3d, 4> base = {
+      bottom_center + rotation * Eigen::Vector3d(-hx, -hy, 0),
+      bottom_center + rotation * Eigen::Vector3d(hx, -hy, 0),
+      bottom_center + rotation * Eigen::Vector3d(hx, hy, 0),
+      bottom_center + rotation * Eigen::Vector3d(-hx, hy, 0)};
+  const Eigen::Vector3d up(0, 0, size.z());
+  for (int i = 0; i < 4; ++i) {
+    addRectangle(faces, base[i], base[(i + 1) % 4] - base[i], up, kBackground, 0, material);
+  }
+  addRectangle(faces, base[0] + up, base[1] - base[0], base[3] - base[0], kBackground, 0, material);
+}
+
+}  // namespace
+
+void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& world_from_stair,
+                Scene& scene) {
+  const StairShape& shape = parameters.stair;
+  const StairLayout layout(shape);
+  const int steps = shape.step_count;
+  const double half_width = layout.halfWidth();
+  const double width = shape.width;
+  const double floor_z = layout.floorHeight();
+  const double thickness = shape.nosing > 0.0 ? shape.nosing_thickness : 0.0;
+
+  makeStairGeometry(shape, parameters.direction, world_from_stair, scene.geometry);
+  const Appearance& look = parameters.appearance;
+  scene.materials = {look.stair, look.floor, look.walls, look.door, look.box};
+
+  std::vector<Face>& faces = scene.faces;
+  faces.clear();
+  const Eigen::Vector3d across(0, -width, 0);  // left (+y) to right, along a step
+  for (int k = 1; k <= steps; ++k) {
+    const double top = layout.treadHeight(k);
+    const double riser_x = layout.riserX(k);
+    const double nosing_x = layout.nosingX(k);
+    // Riser: normal -x (towards the approaching camera).
+    addRectangle(faces, {riser_x, half_width, layout.treadHeight(k - 1)}, across,
+                 {0, 0, layout.riserTop(k) - layout.treadHeight(k - 1)}, kRiser, k, kStairMaterial);
+    // Tread: normal +z.
+    addRectangle(faces, {nosing_x, half_width, top}, across, {layout.treadEndX(k) - nosing_x, 0, 0},
+                 kTread, k, kStairMaterial);
+    if (thickness > 0.0) {
+      // The overhanging board: its front and underside belong to the riser's side of the
+      // nosing line, so they are labelled riser (their planes are in StepGeometry).
+      addRectangle(faces, {nosing_x, half_width, top - thickness}, across, {0, 0, thickness},
+                   kRiser, k, kStairMaterial);
+      addRectangle(faces, {nosing_x, half_width, top - thickness}, {shape.nosing, 0, 0}, across,
+                   kRiser, k, kStairMaterial);
+    }
+    if (!shape.side_walls) {
+      // Open sides: the solid under each tread, and the overhanging board's ends.
+      for (const double side : {half_width, -half_width}) {
+        const bool left = side > 0.0;
+        const Eigen::Vector3d corner(riser_x, side, floor_z);
+        const Eigen::Vector3d along(layout.treadEndX(k) - riser_x, 0, 0);
+        const Eigen::Vector3d up(0, 0, top - floor_z);
+        if (left) {
+          addRectangle(faces, corner, up, along, kBackground, 0, kStairMaterial);
+        } else {
+          addRectangle(faces, corner, along, up, kBackground, 0, kStairMaterial);
+        }
+        if (thickness > 0.0) {
+          const Eigen::Vector3d lip_corner(nosing_x, side, top - thickness);
+          const Eigen::Vector3d lip_along(shape.nosing, 0, 0), lip_up(0, 0, thickness);
+          if (left) {
+            addRectangle(faces, lip_corner, lip_up, lip_along, kBackground, 0, kStairMaterial);
+          } else {
+            addRectangle(faces, lip_corner, lip_along, lip_up, kBackground, 0, kStairMaterial);
+          }
+        }
+      }
+    }
+  }
+
+  // The room: floor, ceiling, side walls and the two end walls.
+  const double room_half = half_width + (shape.side_walls ? 0.0 : parameters.side_clearance);
+  const double room_width = 2.0 * room_half;
+  const double x_min = -shape.lower_floor_depth;
+  const double x_max = layout.treadEndX(steps);
+  const double length = x_max - x_min;
+  const double ceiling_z = layout.treadHeight(steps) + parameters.ceiling_height;
+  const double wall_height = ceiling_z - floor_z;
+  addRectangle(faces, {x_min, room_half, floor_z}, {0, -room_width, 0}, {length, 0, 0}, kBackground,
+               0, kFloorMaterial);
+  addRectangle(faces, {x_min, room_half, ceiling_z}, {length, 0, 0}, {0, -room_width, 0},
+               kBackground, 0, kWallMaterial);
+  addRectangle(faces, {x_min, room_half, floor_z}, {length, 0, 0}, {0, 0, wall_height}, kBackground,
+               0, kWallMaterial);
+  addRectangle(faces, {x_min, -room_half, floor_z}, {0, 0, wall_height}, {length, 0, 0},
+               kBackground, 0, kWallMaterial);
+  addRectangle(faces, {x_max, room_half, floor_z}, {0, -room_width, 0}, {0, 0, wall_height},
+               kBackground, 0, kWallMaterial);
+  addRectangle(faces, {x_min, room_half, floor_z}, {0, 0, wall_height}, {0, -room_width, 0},
+               kBackground, 0, kWallMaterial);
+
+  const Distractors& extra = parameters.distractors;
+  if (extra.door) {
+    // On the end wall the camera faces, standing on the floor in front of that wall, 1 cm proud.
+    const double left = extra.door_offset + 0.5 * extra.door_width;
+    const Eigen::Vector3d size_across(0, -extra.door_width, 0), up(0, 0, extra.door_height);
+    if (parameters.direction == StairDirection::kAscending) {
+      addRectangle(faces, {x_max - 0.01, left, layout.treadHeight(steps)}, size_across, up,
+                   kBackground, 0, kDoorMaterial);
+    } else {
+      addRectangle(faces, {x_min + 0.01, left, floor_z}, up, size_across, kBackground, 0,
+                   kDoorMaterial);
+    }
+  }
+  if (extra.box) {
+    addBox(faces, extra.box_center, extra.box_size, extra.box_yaw_deg * M_PI / 180.0, kBoxMaterial);
+  }
+}
+
+}  // namespace synth
+}  // namespace stairnet

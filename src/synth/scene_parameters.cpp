@@ -1,0 +1,53 @@
+#include "stairnet/synth/scene_parameters.hpp"
+
+namespace stairnet {
+namespace synth {
+
+const char* directionName(StairDirection direction) {
+  return direction == StairDirection::kAscending ? "ascending" : "descending";
+}
+
+const char* materialName(MaterialKind kind) {
+  switch (kind) {
+    case MaterialKind::kWood:
+      return "wood";
+    case MaterialKind::kStone:
+      return "stone";
+    case MaterialKind::kCarpet:
+      return "carpet";
+    case MaterialKind::kConcrete:
+      return "concrete";
+    case MaterialKind::kTiles:
+      return "tiles";
+    case MaterialKind::kPaint:
+      return "paint";
+  }
+  return "unknown";
+}
+
+const char* lightingName(LightingLevel level) {
+  switch (level) {
+    case LightingLevel::kAmbient:
+      return "ambient";
+    case LightingLevel::kDim:
+      return "dim";
+    case LightingLevel::kDark:
+      return "dark";
+  }
+  return "unknown";
+}
+
+PinholeIntrinsics d435iColorIntrinsics(cv::Size size) {
+  PinholeIntrinsics k;
+  k.fx = 615.0;
+  k.fy = 615.0;
+  k.cx = 320.0;
+  k.cy = 240.0;
+  k.width = 640;
+  k.height = 480;
+  if (size == k.size()) return k;
+  return k.scaledTo(size);
+}
+
+}  // namespace synth
+}  // namespace stairnet
