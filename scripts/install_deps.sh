@@ -12,6 +12,11 @@ PACKAGES=(
   libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libtf2-sensor-msgs-dev
   libpcl-ros-dev libpcl-conversions-dev libvisualization-msgs-dev librosbag-dev
   python3-rosbag python3-rostest python3-roslaunch python3-rosmaster rviz
+  # message modules for the Python rostest nodes and the demo summary
+  python3-sensor-msgs python3-std-srvs python3-geometry-msgs python3-visualization-msgs
+  python3-diagnostic-msgs python3-tf2-msgs
+  # rosrun (docs: rosrun stairnet_ros stairnet_node)
+  rosbash
   python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev
   libdiagnostic-updater-dev
   # the core library

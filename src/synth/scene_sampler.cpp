@@ -151,7 +151,11 @@ SceneParameters sampleScene(std::uint64_t seed, const PinholeIntrinsics& intrins
 
   CameraPlacement& camera = p.camera;
   camera.height = random.uniform(ranges.min_camera_height, ranges.max_camera_height);
-  camera.distance = random.uniform(ranges.min_distance, ranges.max_distance);
+  camera.distance = random.uniform(
+      ranges.min_distance,
+      ascending ? ranges.max_distance
+                : std::max(ranges.min_distance,
+                           std::min(ranges.max_distance, ranges.max_descending_distance)));
   camera.yaw_deg = random.uniform(-ranges.max_yaw_deg, ranges.max_yaw_deg);
   camera.roll_deg = std::clamp(random.normal(0.0, 1.0), -ranges.max_roll_deg, ranges.max_roll_deg);
   stair.landing_depth =

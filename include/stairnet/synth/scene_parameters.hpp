@@ -114,6 +114,9 @@ struct SceneRanges {
   double min_pitch_deg = -45.0, max_pitch_deg = 10.0;
   double max_yaw_deg = 35.0;
   double min_distance = 0.5, max_distance = 4.0;
+  // Looking down a flight from further back than this shows only the landing's edge: the
+  // steps below hide behind it, so descending views are sampled no further than this.
+  double max_descending_distance = 1.8;
   double max_roll_deg = 3.0;
   double probability_descending = 0.35;
 };

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Reproduces models/stairnet_v3_demo.onnx: StairNetV3 width 0.25 at 256x256, trained on CPU on
+# generated stairs, exported for OpenCV DNN and evaluated on a held-out generated set.
+#
+#   scripts/train_demo_model.sh            # fresh run (resumes automatically if runs/demo exists)
+#   EPOCHS=30 scripts/train_demo_model.sh  # more epochs
+#
+# Seeds: train 1, validation 2, held-out test 3; torch seed 0.
+set -euo pipefail
+export PATH=/usr/bin:/bin:$PATH
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+
+SYNTH=${SYNTH:-$(ls build/ws/devel/lib/stairnet_ros/stairnet_synth 2>/dev/null || true)}
+DATA=${DATA:-build/demo_model_data}
+RUN=${RUN:-runs/demo}
+TRAIN_COUNT=${TRAIN_COUNT:-2000}
+VAL_COUNT=${VAL_COUNT:-200}
+TEST_COUNT=${TEST_COUNT:-300}
+EPOCHS=${EPOCHS:-12}
+# A short CPU run: a higher rate than the paper's 2.5e-4, halved every 4 epochs.
+LR=${LR:-1e-3}
+LR_STEP=${LR_STEP:-4}
+THREADS=${THREADS:-2}
+MODEL_OUT=${MODEL_OUT:-models/stairnet_v3_demo.onnx}
+
+if [ -z "$SYNTH" ] || [ ! -x "$SYNTH" ]; then
+  echo "train_demo_model: stairnet_synth is not built (run make build, or set SYNTH=path)" >&2
+  exit 1
+fi
+
+make_set() {  # name count seed
+  if [ ! -f "$DATA/$1/.complete" ]; then
+    rm -rf "${DATA:?}/$1"
+    "$SYNTH" dataset --out "$DATA/$1" --count "$2" --seed "$3"
+    touch "$DATA/$1/.complete"
+  fi
+}
+make_set train "$TRAIN_COUNT" 1
+make_set val "$VAL_COUNT" 2
+make_set test "$TEST_COUNT" 3
+
+resume=()
+if [ -f "$RUN/last.pt" ]; then
+  resume=(--resume "$RUN/last.pt")
+fi
+python3 -m training.train --data "$DATA/train" --val "$DATA/val" --width 0.25 --input-size 256 \
+  --epochs "$EPOCHS" --lr "$LR" --lr-step "$LR_STEP" --device cpu --threads "$THREADS" --seed 0 --out "$RUN" "${resume[@]}"
+python3 -m training.export --checkpoint "$RUN/best.pt" --out "$MODEL_OUT"
+python3 -m training.evaluate --model "$MODEL_OUT" --data "$DATA/test" --json "${MODEL_OUT%.onnx}.metrics.json"
