@@ -46,5 +46,6 @@ if [ -f "$RUN/last.pt" ]; then
 fi
 python3 -m training.train --data "$DATA/train" --val "$DATA/val" --width 0.25 --input-size 256 \
   --epochs "$EPOCHS" --lr "$LR" --lr-step "$LR_STEP" --device cpu --threads "$THREADS" --seed 0 --out "$RUN" "${resume[@]}"
-python3 -m training.export --checkpoint "$RUN/best.pt" --out "$MODEL_OUT"
+python3 -m training.export --checkpoint "$RUN/best.pt" --out "$MODEL_OUT" \
+  --training-data "stairnet_synth dataset --count $TRAIN_COUNT --seed 1 (generated stairs)"
 python3 -m training.evaluate --model "$MODEL_OUT" --data "$DATA/test" --json "${MODEL_OUT%.onnx}.metrics.json"

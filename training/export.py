@@ -105,10 +105,11 @@ def load_checkpoint(path):
     return model.eval(), ckpt
 
 
-def export_checkpoint(checkpoint, out, verify=True):
+def export_checkpoint(checkpoint, out, verify=True, training_data=None):
     model, ckpt = load_checkpoint(checkpoint)
-    meta = metadata(ckpt["width"], ckpt["input_size"], ckpt.get("training_data", ""),
-                    ckpt.get("metrics", {}))
+    if training_data is None:
+        training_data = ckpt.get("training_data", "")
+    meta = metadata(ckpt["width"], ckpt["input_size"], training_data, ckpt.get("metrics", {}))
     to_onnx(model, ckpt["input_size"], out, meta)
     if verify:
         diffs = compare_with_opencv(model, out, ckpt["input_size"])
@@ -126,8 +127,11 @@ def main(argv=None):
     parser.add_argument("--checkpoint", required=True, help="training checkpoint (.pt)")
     parser.add_argument("--out", required=True, help="ONNX file to write")
     parser.add_argument("--no-verify", action="store_true", help="skip the cv2.dnn check")
+    parser.add_argument("--training-data", help="describe the training data in the metadata "
+                        "(default: the checkpoint's own note, the training folder's path)")
     args = parser.parse_args(argv)
-    export_checkpoint(args.checkpoint, args.out, verify=not args.no_verify)
+    export_checkpoint(args.checkpoint, args.out, verify=not args.no_verify,
+                      training_data=args.training_data)
     print(f"wrote {args.out}")
 
 

@@ -163,7 +163,7 @@ def main(argv=None):
     print(f"StairNetV3 width {args.width} input {args.input_size}: "
           f"{count_parameters(model) / 1e6:.2f} M parameters; {len(train_set)} training, "
           f"{len(val_set)} validation images; device {device}")
-    training_data = (f"{os.path.abspath(args.data)} ({len(train_set)} images)")
+    training_data = f"{args.data} ({len(train_set)} images)"
 
     for epoch in range(start_epoch, args.epochs):
         model.train()
