@@ -17,11 +17,8 @@ all: build
 deps:
 	@scripts/install_deps.sh
 
-$(WS)/src/stairnet_ros:
-	mkdir -p $(WS)/src
-	ln -sfn ../../.. $(WS)/src/stairnet_ros
-
-build: deps $(WS)/src/stairnet_ros
+build: deps
+	@scripts/link_workspace.sh $(WS)
 	catkin_make -C $(WS) -j$(JOBS) $(CATKIN_ARGS)
 
 ifeq ($(SANITIZE),1)
@@ -41,6 +38,12 @@ demo: build
 
 bench: build
 	@scripts/bench.sh $(WS)
+
+# Accuracy of the 3D stair model on 200 generated scenes (ground-truth masks, and the demo model
+# when models/stairnet_v3_demo.onnx exists); table on stdout, JSON in build/stair_eval.json.
+eval: build
+	$(WS)/devel/lib/stairnet_ros/stairnet_stair_eval --scenes 200 \
+	  --model models/stairnet_v3_demo.onnx --json build/stair_eval.json
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -31,6 +31,7 @@
   <depend>pcl_ros</depend>
   <depend>pcl_conversions</depend>
   <depend>rosbag</depend>
+  <depend>roslib</depend>
   <depend>libopencv-dev</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>

@@ -1,7 +1,9 @@
 // Dense post-processing at 640x480 with a 512 input: class-mask mapping, riser/tread clouds, both
 // together (target <= 2 ms median on the 2-core CI machine; the paper reports 6.9 ms depth
-// processing + 3.5 ms cloud rebuild on an i9-13900), and preprocessing.
+// processing + 3.5 ms cloud rebuild on an i9-13900), preprocessing, and the whole PostProcessor
+// per stage on generated frames, side by side with the paper's Table 4.
 #include <cstdint>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
@@ -9,7 +11,10 @@
 #include "stairnet/class_mask.hpp"
 #include "stairnet/letterbox.hpp"
 #include "stairnet/network_outputs.hpp"
+#include "stairnet/pipeline.hpp"
 #include "stairnet/surface_cloud.hpp"
+
+#include "generated_stair_frames.hpp"
 
 namespace stairnet {
 namespace {
@@ -127,6 +132,51 @@ void BM_Preprocess(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Preprocess)->Unit(benchmark::kMillisecond)->Repetitions(5);
+
+// Table 4 of the paper, stage by stage: PostProcessor::run (everything after the forward pass) on
+// six generated 640x480 D435i-like frames, fed with a perfect network's outputs (encoded
+// ground-truth lines, ground-truth segmentation) and the frame's aligned sensor depth. The
+// stage counters are PostProcessor's own stopwatches, averaged per frame:
+//   decode_link_ms  "post-processing of CNN outputs": decode both line heads, link, map to image
+//   mask_ms         "processing of depth image": segmentation argmax mapped to the camera image
+//   cloud_ms        "rebuilding point cloud": depth pixels per class back-projected
+// and the benchmark's own time is the "whole process".
+void BM_Table4_PostProcessStages(benchmark::State& state) {
+  static const std::vector<synth::SyntheticFrame> frames = bench::stairFrames(6);
+  std::vector<NetworkOutputs> outputs(frames.size());
+  std::vector<FrameInput> inputs(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    bench::truthShapedOutputs(frames[i], outputs[i]);
+    inputs[i].image = frames[i].bgr;
+    inputs[i].order = ColorOrder::kBGR;
+    inputs[i].depth = frames[i].depth_mm;
+    inputs[i].depth_intrinsics = frames[i].view.intrinsics;
+  }
+  const Letterbox letterbox(bench::kBenchImageSize, bench::kBenchNetworkInput);
+  PostProcessor post;
+  Detection detection;
+  StageTimings sum;
+  double lines = 0, points = 0;
+  size_t frame = 0;
+  for (auto _ : state) {
+    const size_t i = frame++ % frames.size();
+    post.run(outputs[i], inputs[i], letterbox, detection);
+    sum.decode_link_ms += detection.timings.decode_link_ms;
+    sum.mask_ms += detection.timings.mask_ms;
+    sum.cloud_ms += detection.timings.cloud_ms;
+    lines += static_cast<double>(detection.lines.size());
+    points += static_cast<double>(detection.clouds.riser.size() + detection.clouds.tread.size());
+    benchmark::DoNotOptimize(detection.clouds.tread.points.data());
+  }
+  using benchmark::Counter;
+  state.counters["decode_link_ms"] = Counter(sum.decode_link_ms, Counter::kAvgIterations);
+  state.counters["mask_ms"] = Counter(sum.mask_ms, Counter::kAvgIterations);
+  state.counters["cloud_ms"] = Counter(sum.cloud_ms, Counter::kAvgIterations);
+  state.counters["lines"] = Counter(lines, Counter::kAvgIterations);
+  state.counters["points"] = Counter(points, Counter::kAvgIterations);
+  state.counters["frames"] = static_cast<double>(frames.size());
+}
+BENCHMARK(BM_Table4_PostProcessStages)->Unit(benchmark::kMillisecond)->Repetitions(5);
 
 }  // namespace
 }  // namespace stairnet

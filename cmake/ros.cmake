@@ -47,11 +47,27 @@ catkin_add_env_hooks(50.stairnet_ament_prefix SHELLS sh DIRECTORY ${CMAKE_CURREN
 
 install(DIRECTORY launch config rviz models msg DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-# rostests: every test/ros/*.test is one rostest (real roscore, real nodes).
+# rostests: every test/ros/*.test is one rostest (real roscore, real nodes). The tests write
+# generated bags and ground truth into the build tree (data_dir).
 if(CATKIN_ENABLE_TESTING)
+  # Unit tests of the nodelet's ROS-side helpers (messages, checks, markers): no roscore needed.
+  file(GLOB STAIRNET_NODELET_TEST_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/nodelet/*.cpp)
+  if(STAIRNET_NODELET_TEST_SOURCES AND TARGET stairnet_nodelet)
+    catkin_add_gtest(stairnet_nodelet_tests ${STAIRNET_NODELET_TEST_SOURCES})
+    target_link_libraries(stairnet_nodelet_tests stairnet_nodelet gtest_main)
+    target_include_directories(stairnet_nodelet_tests PRIVATE
+      ${CMAKE_CURRENT_SOURCE_DIR}/test/common)
+    target_compile_definitions(stairnet_nodelet_tests PRIVATE
+      STAIRNET_TEST_DATA_DIR="${STAIRNET_TEST_DATA_DIR}"
+      STAIRNET_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endif()
+
   find_package(rostest REQUIRED)
+  set(STAIRNET_ROSTEST_DATA_DIR ${CMAKE_CURRENT_BINARY_DIR}/rostest_data)
+  file(MAKE_DIRECTORY ${STAIRNET_ROSTEST_DATA_DIR})
   file(GLOB STAIRNET_ROSTESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/ros/*.test)
   foreach(rostest_file ${STAIRNET_ROSTESTS})
-    add_rostest(${rostest_file})
+    add_rostest(${rostest_file} ARGS data_dir:=${STAIRNET_ROSTEST_DATA_DIR})
   endforeach()
 endif()

@@ -44,4 +44,15 @@ if(STAIRNET_BUILD_BENCHMARKS AND STAIRNET_BENCH_SOURCES)
   target_compile_definitions(stairnet_bench PRIVATE
     STAIRNET_TEST_DATA_DIR="${STAIRNET_TEST_DATA_DIR}"
     STAIRNET_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # bench_pcl_ransac.cpp times the PCL plane pipeline a user would pick instead of ours; only the
+  # bench links these PCL libraries (headers come with the core's PCL include path). Found as
+  # files: a second find_package(PCL) re-imports VTK's targets and fails on Debian 12.
+  foreach(pcl_component filters features segmentation sample_consensus search kdtree)
+    find_library(STAIRNET_PCL_${pcl_component}_LIBRARY pcl_${pcl_component}
+                 HINTS ${PCL_LIBRARY_DIRS})
+    if(NOT STAIRNET_PCL_${pcl_component}_LIBRARY)
+      message(FATAL_ERROR "stairnet_bench needs libpcl_${pcl_component} (package libpcl-dev)")
+    endif()
+    target_link_libraries(stairnet_bench PRIVATE ${STAIRNET_PCL_${pcl_component}_LIBRARY})
+  endforeach()
 endif()

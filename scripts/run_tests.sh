@@ -4,8 +4,11 @@ set -uo pipefail
 ws=${1:-build/ws}
 jobs=${2:-2}
 root=$(cd "$(dirname "$0")/.." && pwd)
+# The catkin environment scripts read unset variables: source them without -u.
+set +u
 # shellcheck disable=SC1091
 source "$ws/devel/setup.bash"
+set -u
 
 failed=0
 rm -rf "$ws/build/test_results"

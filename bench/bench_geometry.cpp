@@ -1,0 +1,70 @@
+// The 3D stair model on realistic clouds: a generated 640x480 D435i-like frame (ground-truth
+// masks, noisy depth), clouds built once, then only the geometry stage is timed.
+
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
+
+#include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/surface_cloud.hpp"
+#include "stairnet/synth/frame_generator.hpp"
+#include "stairnet/synth/scene_parameters.hpp"
+
+namespace stairnet {
+namespace {
+
+// Two typical views from the accuracy evaluation's scene set (stairnet_stair_eval --seed 1):
+// an ascending flight of 8 visible steps 1.9 m ahead and a descending one of 8 steps seen from
+// its landing.
+constexpr std::uint64_t kAscendingSeed = 2913390225u;
+constexpr std::uint64_t kDescendingSeed = 990302269u;
+
+struct GeometryFixture {
+  synth::SyntheticFrame frame;
+  SurfaceClouds clouds;
+  StairObservation observation;
+
+  GeometryFixture(int stride, bool descending) {
+    const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
+    synth::FrameGenerator generator;
+    generator.generate(descending ? kDescendingSeed : kAscendingSeed, intrinsics, frame);
+    CloudParams cloud_params;
+    cloud_params.stride = stride;
+    cloud_params.with_color = false;
+    SurfaceCloudBuilder(cloud_params)
+        .build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR, clouds);
+    observation.clouds = &clouds;
+    observation.intrinsics = intrinsics;
+    observation.target_from_camera = frame.world_from_camera;
+  }
+};
+
+void runStairModel(benchmark::State& state, bool descending) {
+  const int stride = static_cast<int>(state.range(0));
+  GeometryFixture fixture(stride, descending);
+  StairModelEstimator estimator;
+  StairEstimate estimate;
+  estimator.estimate(fixture.observation, estimate);  // warm the buffers
+  double segment_ms = 0.0, model_ms = 0.0;
+  for (auto _ : state) {
+    estimator.estimate(fixture.observation, estimate);
+    benchmark::DoNotOptimize(estimate.mean_rise);
+    segment_ms += estimator.debug().segment_ms;
+    model_ms += estimator.debug().model_ms;
+  }
+  const double iterations = static_cast<double>(state.iterations());
+  state.counters["segment_ms"] = segment_ms / iterations;
+  state.counters["model_ms"] = model_ms / iterations;
+  state.counters["points"] = static_cast<double>(fixture.clouds.tread.size() +
+                                                 fixture.clouds.riser.size());
+  state.counters["steps"] = estimate.step_count;
+}
+
+void BM_StairModel640x480(benchmark::State& state) { runStairModel(state, false); }
+BENCHMARK(BM_StairModel640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_StairModel640x480Descending(benchmark::State& state) { runStairModel(state, true); }
+BENCHMARK(BM_StairModel640x480Descending)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace stairnet

@@ -1,0 +1,101 @@
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "stairnet/geometry/plane.hpp"
+
+namespace stairnet {
+
+constexpr double kNotEstimated = std::numeric_limits<double>::quiet_NaN();
+
+// Same values as StairModel.msg's DIRECTION_* constants.
+enum class StairDirection : std::uint8_t { kUnknown = 0, kAscending = 1, kDescending = 2 };
+const char* stairDirectionName(StairDirection direction);
+
+// One step, in the estimate's frame. A step is a tread and the riser below its front edge; its
+// nosing is the tread's front edge (the top of that riser). Unknown values are NaN.
+struct StairStepEstimate {
+  // 0 = the step nearest the robot (as StairStep.msg).
+  int index = 0;
+  // rise: height between this step's tread and the surface before it in walking order (the
+  // floor the robot stands on for index 0), always positive; run: tread depth along the
+  // climbing direction (nosing to the next nosing); width: extent along the nosing.
+  double rise = kNotEstimated;
+  double run = kNotEstimated;
+  double width = kNotEstimated;
+  double rise_stddev = kNotEstimated;
+  double run_stddev = kNotEstimated;
+  double width_stddev = kNotEstimated;
+  // Nosing endpoints; start is on the stair frame's -y side (the right, looking upstairs).
+  Eigen::Vector3d nosing_start = Eigen::Vector3d::Constant(kNotEstimated);
+  Eigen::Vector3d nosing_end = Eigen::Vector3d::Constant(kNotEstimated);
+  // Tread normal points up, riser normal downstairs (towards a robot below it).
+  bool has_tread = false;
+  bool has_riser = false;
+  Plane tread_plane;
+  Plane riser_plane;
+  int tread_point_count = 0;
+  int riser_point_count = 0;
+  // Height of the tread above the first nosing and nosing position along the climbing
+  // direction from the first nosing (the stair frame's z and x), metres.
+  double height = 0.0;
+  double nosing_x = 0.0;
+  // How far the tread was seen behind its nosing (for drawing when run is unknown), metres.
+  double visible_depth = kNotEstimated;
+  // True when a convex stair line contributed to the nosing.
+  bool nosing_from_line = false;
+
+  Eigen::Vector3d nosingCentre() const { return 0.5 * (nosing_start + nosing_end); }
+};
+
+// The stair seen in one frame (or tracked), in one frame of reference (the target frame, or the
+// fixed frame after transformEstimate). Fills StairModel.msg.
+struct StairEstimate {
+  bool detected = false;
+  // True when the frame's gravity was known (from tf or the IMU); false when the "up" direction
+  // was taken from the treads themselves.
+  bool gravity_aligned = false;
+  // [0, 1]: grows with the number of consistent steps and the planes' inlier ratios.
+  double confidence = 0.0;
+  StairDirection direction = StairDirection::kUnknown;
+  int step_count = 0;
+  double mean_rise = kNotEstimated;
+  double mean_run = kNotEstimated;
+  double width = kNotEstimated;
+  double mean_rise_stddev = kNotEstimated;
+  double mean_run_stddev = kNotEstimated;
+  double width_stddev = kNotEstimated;
+  // Horizontal distance from the frame's origin to the first nosing, along the climbing
+  // direction (metres).
+  double distance_to_first_step = kNotEstimated;
+  // frame_from_stair: origin at the first nosing's centre, x along the climbing direction
+  // (horizontal, upstairs), z up (against gravity), y = z cross x.
+  Eigen::Isometry3d stair_pose = Eigen::Isometry3d::Identity();
+  // Nearest first.
+  std::vector<StairStepEstimate> steps;
+  // Points of the surfaces that made up the steps.
+  int riser_point_count = 0;
+  int tread_point_count = 0;
+  // 0 per frame; the track's id after StairTracker.
+  std::uint32_t stair_id = 0;
+
+  void clear();
+  // Climbing direction (stair frame x) and up (stair frame z) in the estimate's frame.
+  Eigen::Vector3d climbDirection() const { return stair_pose.linear().col(0); }
+  Eigen::Vector3d up() const { return stair_pose.linear().col(2); }
+};
+
+// The estimate in another frame: new_from_old maps points of the estimate's frame (e.g.
+// odom_from_base_link). Distances, rises and runs do not change; distance_to_first_step is
+// recomputed from the new origin only when recompute_distance is true (it is measured from the
+// robot, which is not the fixed frame's origin).
+StairEstimate transformEstimate(const StairEstimate& estimate,
+                                const Eigen::Isometry3d& new_from_old,
+                                bool recompute_distance = false);
+
+}  // namespace stairnet

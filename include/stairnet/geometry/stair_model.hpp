@@ -1,0 +1,130 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "stairnet/camera_intrinsics.hpp"
+#include "stairnet/geometry/stair_estimate.hpp"
+#include "stairnet/geometry/surface_segmentation.hpp"
+#include "stairnet/stair_line.hpp"
+#include "stairnet/surface_cloud.hpp"
+
+namespace stairnet {
+
+struct StairModelParams {
+  // Plausibility limits of one step (metres). Neighbouring surfaces farther apart than these do
+  // not belong to one flight; a flight is the longest chain of plausible steps.
+  double min_rise = 0.05;
+  double max_rise = 0.30;
+  double min_run = 0.15;
+  double max_run = 0.50;
+  // Tread normals within this angle of up, riser normals within this angle of horizontal.
+  double max_tread_tilt_deg = 15.0;
+  double max_riser_tilt_deg = 15.0;
+  // Treads exactly horizontal and risers exactly vertical (about gravity, or the treads' mean
+  // normal without gravity); the tilt limits above then only reject implausible surfaces.
+  bool constrain_normals = true;
+  // Surfaces need this many pixels at full resolution (divided by stride^2 for strided clouds)
+  // and this share of plane inliers.
+  int min_surface_pixels = 400;
+  double min_inlier_ratio = 0.5;
+  // A tread and a riser belong to one step when the riser's top meets the tread's front edge
+  // within this distance (metres).
+  double surface_match_distance = 0.06;
+  // Convex stair lines refine the nosing of the tread they lie on when they are this close to
+  // the tread's front edge (metres).
+  bool use_lines = true;
+  double line_match_distance = 0.06;
+  // Floor for every reported one-sigma uncertainty (calibration, mask edges), metres.
+  double min_stddev = 0.002;
+  // The cloud's pixel stride; 0 = detect it from the pixels.
+  int pixel_stride = 0;
+  PlaneFitParams plane_fit;
+};
+
+// One frame's input. The clouds' pixels are depth-image pixels with `intrinsics`; the lines
+// (optional) are colour-image pixels of an image of line_image_size (empty = the depth size),
+// continuous coordinates as the line linker reports them.
+struct StairObservation {
+  const SurfaceClouds* clouds = nullptr;
+  const std::vector<StairLine>* lines = nullptr;
+  PinholeIntrinsics intrinsics;
+  cv::Size line_image_size;
+  // Pose of the depth camera's optical frame in the target frame (e.g. base_link).
+  Eigen::Isometry3d target_from_camera = Eigen::Isometry3d::Identity();
+  // Gravity in the target frame. With gravity_aligned false it is only a hint (for the optical
+  // frame of a roughly level camera: +y) and up is taken from the treads' normals.
+  Eigen::Vector3d gravity = -Eigen::Vector3d::UnitZ();
+  bool gravity_aligned = true;
+};
+
+// A measured surface in the stair frame (x climbing, y left, z up; target-frame origin).
+// Treads: low/high = front/back edge x; risers: low/high = bottom/top edge z. *_at_border: the
+// edge is the image border, not the surface's own.
+struct SurfaceSummary {
+  SurfaceClass surface = kTread;
+  int points = 0;
+  double position = 0.0;  // tread height or riser x
+  double low = 0.0, high = 0.0, right = 0.0, left = 0.0;
+  bool low_at_border = false, high_at_border = false;
+  bool right_at_border = false, left_at_border = false;
+};
+
+// What the estimator found on the way, for debugging, markers and tests.
+struct StairModelDebug {
+  std::vector<SurfaceFragment> treads;
+  std::vector<SurfaceFragment> risers;
+  std::vector<SurfaceSummary> surfaces;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  int stride = 1;
+  double segment_ms = 0.0;
+  double model_ms = 0.0;
+};
+
+// Per-step surfaces -> stair model, in the observation's target frame. One estimator per
+// thread; buffers are kept between frames.
+class StairModelEstimator {
+ public:
+  explicit StairModelEstimator(StairModelParams params = {});
+
+  const StairModelParams& params() const { return params_; }
+  void setParams(const StairModelParams& params) { params_ = params; }
+
+  // Throws std::invalid_argument naming the problem (missing clouds, pixel/point count
+  // mismatch, invalid intrinsics, zero gravity).
+  void estimate(const StairObservation& observation, StairEstimate& estimate);
+
+  const StairModelDebug& debug() const { return debug_; }
+  // The last frame's points (target frame) and the fragments' point indices (debugging, tests).
+  const SurfacePoints& points(SurfaceClass surface) const {
+    return surface == kTread ? tread_points_ : riser_points_;
+  }
+  const SurfaceSegmenter& segmenter(SurfaceClass surface) const {
+    return surface == kTread ? tread_segmenter_ : riser_segmenter_;
+  }
+
+ private:
+  struct Impl;
+  StairModelParams params_;
+  StairModelDebug debug_;
+  SurfacePoints tread_points_;
+  SurfacePoints riser_points_;
+  SurfaceSegmenter tread_segmenter_;
+  SurfaceSegmenter riser_segmenter_;
+  RobustPlaneFitter fitter_;
+  // Per-frame scratch (kept so that warm frames do not reallocate).
+  std::vector<float> along_;
+  std::vector<float> lateral_;
+  std::vector<float> edge_values_;
+  std::vector<std::uint8_t> on_border_;
+  std::vector<double> bin_x_;
+  std::vector<double> bin_y_;
+  std::vector<double> slopes_;
+  std::vector<double> pair_slopes_;
+  std::vector<int> merged_indices_;
+};
+
+}  // namespace stairnet

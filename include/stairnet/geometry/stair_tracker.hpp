@@ -1,0 +1,160 @@
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "stairnet/geometry/stair_estimate.hpp"
+
+namespace stairnet {
+
+// A one-dimensional random-walk Kalman filter: the tracked quantity is constant in the fixed
+// frame but may drift (odometry drift, a wrong early estimate) by process_variance per second.
+struct ScalarKalman {
+  bool initialised = false;
+  double mean = 0.0;
+  double variance = 0.0;
+  int rejected_in_row = 0;
+
+  void reset(double value, double value_variance) {
+    initialised = true;
+    rejected_in_row = 0;
+    mean = value;
+    variance = value_variance;
+  }
+  void predict(double process_variance_per_s, double dt) {
+    if (initialised && dt > 0.0) variance += process_variance_per_s * dt;
+  }
+  // Innovation over its standard deviation (the gate's test value) before the update.
+  double normalisedInnovation(double value, double value_variance) const;
+  // Fuses one measurement; the first initialises the filter.
+  void update(double value, double value_variance);
+  // update() unless the measurement is more than gate_sigmas off; after max_rejections
+  // rejections in a row the filter trusts the measurements again (the track had it wrong).
+  // Returns whether the measurement was fused.
+  bool gatedUpdate(double value, double value_variance, double gate_sigmas, int max_rejections);
+  double stddev() const { return std::sqrt(variance); }
+};
+
+// The same for a point in the horizontal plane, measured one direction at a time (a nosing is
+// sharp along the climbing direction, sideways only when both its ends were seen).
+struct PlanarKalman {
+  bool initialised = false;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+
+  void reset(const Eigen::Vector2d& value, double value_variance) {
+    initialised = true;
+    mean = value;
+    covariance = value_variance * Eigen::Matrix2d::Identity();
+  }
+  void predict(double process_variance_per_s, double dt) {
+    if (initialised && dt > 0.0) covariance += process_variance_per_s * dt * Eigen::Matrix2d::Identity();
+  }
+  // Fuses a measurement of direction . point (direction a unit vector).
+  void updateAlong(const Eigen::Vector2d& direction, double value, double value_variance);
+  double varianceAlong(const Eigen::Vector2d& direction) const {
+    return direction.dot(covariance * direction);
+  }
+};
+
+struct StairTrackerParams {
+  // A track is forgotten when no detection was associated with it for this long (seconds).
+  double timeout_s = 2.0;
+  // Tracks are reported once they have this many associated detections.
+  int min_hits = 2;
+  // Association gates: climbing directions within this angle (about the fixed frame's z), the
+  // detection's nosings on the track's step lattice within these fractions of a run / rise, and
+  // sideways within the track's width plus this margin (metres).
+  double max_yaw_difference_deg = 20.0;
+  double max_lattice_run_fraction = 0.35;
+  double max_lattice_rise_fraction = 0.35;
+  double lateral_margin = 0.3;
+  // Random-walk process noise (one-sigma drift per sqrt(second)) of the stair pose and of the
+  // step parameters; small, since a stair does not move in the fixed frame.
+  double position_drift = 0.01;
+  double yaw_drift_deg = 0.5;
+  double parameter_drift = 0.001;
+  // Measurement noise floors: a frame's reported uncertainties are optimistic about systematic
+  // errors (calibration, mask edges), metres / degrees.
+  double min_position_stddev = 0.01;
+  double min_parameter_stddev = 0.004;
+  double yaw_stddev_deg = 2.0;
+  // Measurements farther than this many standard deviations from a settled track (>= min_hits)
+  // are dropped as outliers (the track still counts as seen).
+  double outlier_gate_sigmas = 4.0;
+  int max_rejections = 3;
+};
+
+// Tracks stairs over frames in a fixed frame (odom) whose -z is gravity. Each track holds the
+// stair frame's pose (origin = the nosing centre of its lattice step 0, yaw of the climbing
+// direction), the mean rise / run / width and, per step of its lattice, the step's own rise,
+// run and width, each in a random-walk Kalman filter. Detections are associated with the track
+// whose step lattice their nosings fit (so a detection whose first visible step is another one
+// still lands on the right steps); unmatched detections start new tracks with a new id.
+class StairTracker {
+ public:
+  explicit StairTracker(StairTrackerParams params = {});
+
+  const StairTrackerParams& params() const { return params_; }
+  void setParams(const StairTrackerParams& params) { params_ = params; }
+
+  // One frame at `time` (seconds): `detection` is the per-frame estimate already in the fixed
+  // frame (transformEstimate); robot_position is the robot's (target frame origin's) position
+  // in the fixed frame, for direction and distance. Frames without a detection only age the
+  // tracks. Returns the id of the track the detection was associated with (0: none).
+  std::uint32_t update(const StairEstimate& detection, double time,
+                       const Eigen::Vector3d& robot_position);
+
+  // The tracked stair to report: the most recently updated confirmed track (ties: more hits),
+  // in the fixed frame; false (and `tracked` cleared) when there is none.
+  bool tracked(StairEstimate& tracked, const Eigen::Vector3d& robot_position) const;
+
+  std::size_t trackCount() const { return tracks_.size(); }
+  void clear() { tracks_.clear(); }
+
+ private:
+  struct StepTrack {
+    ScalarKalman rise, run, width;
+    int hits = 0;
+  };
+  struct Track {
+    std::uint32_t id = 0;
+    int hits = 0;
+    double created = 0.0;
+    double last_update = 0.0;
+    double last_predict = 0.0;
+    double confidence = 0.0;  // running mean of the associated detections' confidence
+    int ascending_votes = 0;
+    int descending_votes = 0;
+    int position_rejections = 0;  // outlying step-0 positions in a row
+    PlanarKalman xy;            // lattice step 0's nosing centre, horizontally
+    ScalarKalman z, yaw;        // its height; the climbing direction's yaw
+    ScalarKalman rise, run, width;
+    std::map<int, StepTrack> steps;  // by lattice index
+  };
+  // Lattice fit of a detection to a track: per detected step its lattice index, and how well
+  // the fit holds (worst residual as fractions of run and rise).
+  struct LatticeFit {
+    bool valid = false;
+    std::vector<int> lattice;
+    double run_residual = 0.0;
+    double rise_residual = 0.0;
+    double lateral_offset = 0.0;
+  };
+
+  LatticeFit fitLattice(const Track& track, const StairEstimate& detection) const;
+  void predict(Track& track, double time) const;
+  void start(const StairEstimate& detection, double time);
+  void fuse(Track& track, const StairEstimate& detection, const LatticeFit& fit, double time);
+
+  StairTrackerParams params_;
+  std::vector<Track> tracks_;
+  std::uint32_t next_id_ = 1;
+};
+
+}  // namespace stairnet

@@ -1,0 +1,115 @@
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
+#include <ros/node_handle.h>
+#include <sensor_msgs/Imu.h>
+#include <std_msgs/Header.h>
+#include <tf2_ros/buffer.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/geometry/stair_tracker.hpp"
+#include "stairnet/pipeline.hpp"
+#include "stairnet_ros/StairModel.h"
+
+namespace stairnet_ros {
+
+struct StairGeometryParams {
+  bool enabled = true;
+  // Frame of the per-frame model (gravity = its -z) and of the tracked one.
+  std::string target_frame = "base_link";
+  std::string fixed_frame = "odom";
+  // How long a tf lookup at the image's stamp may wait (seconds).
+  double tf_timeout = 0.05;
+  // IMU fallback: the accelerometer low-passed with this time constant; samples older than
+  // imu_max_age (seconds, against the image stamp) are not used.
+  double imu_time_constant = 0.5;
+  double imu_max_age = 1.0;
+  bool track = true;
+  stairnet::StairModelParams model;
+  stairnet::StairTrackerParams tracker;
+};
+
+// Reads ~stair_geometry/* style parameters (flat names, config/stairnet.yaml) from private_nh.
+StairGeometryParams readStairGeometryParams(const ros::NodeHandle& private_nh);
+
+// Where "up" came from for the last frame.
+enum class GravitySource { kTf, kImu, kNone };
+const char* gravitySourceName(GravitySource source);
+
+// Per-frame camera pose in the target frame and gravity there, from tf, else the IMU, else
+// nothing (camera frame, up from the treads).
+struct FrameGeometry {
+  std::string frame_id;
+  Eigen::Isometry3d target_from_camera = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d gravity = Eigen::Vector3d::UnitY();  // in frame_id
+  GravitySource source = GravitySource::kNone;
+};
+
+// The 3D stair model of the ROS node (issue 6): the per-frame StairModelEstimator in
+// ~target_frame, the StairTracker in ~fixed_frame, the StairModel geometry fields and the
+// "stair_geometry" markers. ROS-side adapter only: all geometry lives in stairnet_core.
+// process() runs on the nodelet's inference thread, imuCallback() on a ROS callback thread.
+class StairGeometryStage {
+ public:
+  // tf may be null (then the IMU or the camera frame is used).
+  StairGeometryStage(StairGeometryParams params, std::shared_ptr<tf2_ros::Buffer> tf);
+
+  const StairGeometryParams& params() const { return params_; }
+
+  void imuCallback(const sensor_msgs::ImuConstPtr& imu);
+
+  // Gravity and the camera pose for an image of `camera_header` (frame_id: depth optical frame).
+  FrameGeometry frameGeometry(const std_msgs::Header& camera_header);
+
+  // Estimates the stair of `detection` and fills the geometry fields of `model` (header.stamp
+  // stays; header.frame_id becomes the frame the geometry is in and the lines' 3D endpoints are
+  // moved into it). Appends the "stair_geometry" markers to `markers` (may be null); fills
+  // `tracked` (may be null; returns whether it holds a tracked model to publish).
+  bool process(const stairnet::Detection& detection,
+               const stairnet::PinholeIntrinsics& depth_intrinsics, const cv::Size& color_size,
+               const std_msgs::Header& camera_header, StairModel& model,
+               visualization_msgs::MarkerArray* markers, StairModel* tracked);
+
+  // The last frame's gravity source, tracking state and geometry timing.
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) const;
+
+  const stairnet::StairEstimate& lastEstimate() const { return estimate_; }
+
+ private:
+  StairGeometryParams params_;
+  std::shared_ptr<tf2_ros::Buffer> tf_;
+  stairnet::StairModelEstimator estimator_;
+  stairnet::StairTracker tracker_;
+  stairnet::StairEstimate estimate_;
+  stairnet::StairEstimate tracked_;
+
+  mutable std::mutex imu_mutex_;
+  std::string imu_frame_;
+  Eigen::Vector3d imu_accel_ = Eigen::Vector3d::Zero();  // low-passed, IMU frame
+  ros::Time imu_stamp_;
+  bool have_imu_ = false;
+
+  mutable std::mutex status_mutex_;
+  GravitySource last_source_ = GravitySource::kNone;
+  std::string tf_problem_;
+  std::string tracking_problem_;
+  double last_geometry_ms_ = 0.0;
+  std::uint32_t last_track_id_ = 0;
+  std::uint64_t frames_ = 0;
+};
+
+// StairEstimate -> StairModel geometry fields (step_count, means, pose, steps, direction, ...).
+void fillGeometryFields(const stairnet::StairEstimate& estimate, StairModel& model);
+
+// Markers (namespace "stair_geometry", frame of `header`): ids id_base + 0 tread polygons,
+// + 1 nosing lines, + 2 stair frame axes; DELETE actions when the estimate holds no stair.
+void appendGeometryMarkers(const stairnet::StairEstimate& estimate, const std_msgs::Header& header,
+                           int id_base, bool tracked, visualization_msgs::MarkerArray& markers);
+
+}  // namespace stairnet_ros

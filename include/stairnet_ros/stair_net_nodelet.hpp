@@ -1,0 +1,179 @@
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <cv_bridge/cv_bridge.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <image_transport/image_transport.h>
+#include <image_transport/subscriber_filter.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/sync_policies/exact_time.h>
+#include <message_filters/synchronizer.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <boost/make_shared.hpp>
+#include <boost/shared_ptr.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+
+#include "stairnet/pipeline.hpp"
+#include "stairnet_ros/StairNetConfig.h"
+#include "stairnet_ros/debug_overlay.hpp"
+#include "stairnet_ros/depth_lookup.hpp"
+#include "stairnet_ros/latest_frame_slot.hpp"
+#include "stairnet_ros/line_markers.hpp"
+#include "stairnet_ros/node_statistics.hpp"
+#include "stairnet_ros/stair_model_message.hpp"
+
+namespace stairnet_ros {
+
+// ROS adapter around stairnet::Pipeline (all algorithms live in stairnet_core). Subscribes to
+// rgb/image + depth/image + depth/camera_info (or rgb/image + rgb/camera_info with
+// ~use_depth: false) only while an output has subscribers, hands the newest frame to an
+// inference thread of its own and publishes ~stair_model, ~markers, ~riser_points,
+// ~tread_points, ~debug_image and ~depth_estimate with the input image's stamp.
+// docs/ros_interface.md lists topics and parameters.
+class StairNetNodelet : public nodelet::Nodelet {
+ public:
+  StairNetNodelet() = default;
+  ~StairNetNodelet() override;
+
+ private:
+  using Image = sensor_msgs::Image;
+  using CameraInfo = sensor_msgs::CameraInfo;
+  using ApproxRgbdPolicy =
+      message_filters::sync_policies::ApproximateTime<Image, Image, CameraInfo>;
+  using ExactRgbdPolicy = message_filters::sync_policies::ExactTime<Image, Image, CameraInfo>;
+  using ApproxRgbPolicy = message_filters::sync_policies::ApproximateTime<Image, CameraInfo>;
+  using ExactRgbPolicy = message_filters::sync_policies::ExactTime<Image, CameraInfo>;
+
+  // Parameters read once at start-up (the thresholds are in StairNetConfig).
+  struct StartupParams {
+    std::string model_path;
+    std::string device = "cpu";
+    bool allow_device_fallback = false;
+    bool use_depth = true;
+    bool exact_sync = false;
+    int queue_size = 5;
+    std::string image_transport = "raw";
+    std::string depth_image_transport = "raw";
+    StairModelParams stair_model;
+    LineMarkerParams markers;
+  };
+
+  // One synchronized, validated input frame. The images share the messages' buffers.
+  struct InputFrame {
+    cv_bridge::CvImageConstPtr color;
+    cv_bridge::CvImageConstPtr depth;  // null in RGB-only mode
+    stairnet::ColorOrder order = stairnet::ColorOrder::kRGB;
+    stairnet::PinholeIntrinsics depth_intrinsics;
+    std_msgs::Header header;  // the colour image's: every output carries its stamp
+  };
+
+  enum class ModelState { kLoading, kLoaded, kFailed };
+
+  void onInit() override;
+  void readStartupParams();
+  void advertiseOutputs();
+  void createSynchronizer();
+
+  // Lazy subscription: called whenever an output gains or loses a subscriber.
+  void connectCb();
+  bool anyOutputSubscribed() const;
+  void subscribeInputs();
+  void unsubscribeInputs();
+  // Subscribes one image input; a missing transport plugin becomes an error naming the topic.
+  void subscribeImage(image_transport::SubscriberFilter& subscriber, const std::string& name,
+                      const std::string& topic, const std::string& transport_param,
+                      const image_transport::TransportHints& hints);
+
+  void rgbdCallback(const sensor_msgs::ImageConstPtr& color,
+                    const sensor_msgs::ImageConstPtr& depth,
+                    const sensor_msgs::CameraInfoConstPtr& info);
+  void rgbCallback(const sensor_msgs::ImageConstPtr& color,
+                   const sensor_msgs::CameraInfoConstPtr& info);
+  void enqueue(InputFrame frame);
+  void reject(const std::string& reason);
+
+  void workerLoop();
+  void loadModel();
+  void processFrame(const InputFrame& frame);
+  void applyPendingParams();
+
+  void reconfigure(StairNetConfig& config, uint32_t level);
+  void watchInputs(const ros::SteadyTimerEvent& event);
+  void diagnoseModel(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void diagnoseProcessing(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  // Runs `body`, turning any exception into a logged processing problem: nothing thrown by a
+  // callback may reach (and kill) the nodelet manager.
+  template <typename Body>
+  void guarded(const char* where, Body&& body);
+
+  StartupParams params_;
+  std::string color_topic_, depth_topic_, info_topic_;
+
+  // Outputs. The publishers' (un)subscribe callbacks run on the manager's threads and may be
+  // queued while the nodelet unloads: they track `alive_`, which the destructor releases first,
+  // so a late callback is skipped instead of running on a destroyed nodelet.
+  boost::shared_ptr<int> alive_ = boost::make_shared<int>(0);
+  std::mutex connect_mutex_;
+  bool shutting_down_ = false;  // set by the destructor: connectCb subscribes nothing after it
+  std::unique_ptr<image_transport::ImageTransport> image_transport_;
+  std::unique_ptr<image_transport::ImageTransport> private_image_transport_;
+  ros::Publisher model_pub_, markers_pub_, riser_pub_, tread_pub_;
+  image_transport::Publisher debug_pub_, depth_estimate_pub_;
+
+  // Inputs (subscribed only while an output has subscribers).
+  bool subscribed_ = false;
+  image_transport::SubscriberFilter color_sub_, depth_sub_;
+  message_filters::Subscriber<CameraInfo> info_sub_;
+  std::unique_ptr<message_filters::Synchronizer<ApproxRgbdPolicy>> approx_rgbd_sync_;
+  std::unique_ptr<message_filters::Synchronizer<ExactRgbdPolicy>> exact_rgbd_sync_;
+  std::unique_ptr<message_filters::Synchronizer<ApproxRgbPolicy>> approx_rgb_sync_;
+  std::unique_ptr<message_filters::Synchronizer<ExactRgbPolicy>> exact_rgb_sync_;
+  // Arrivals per input before synchronization, to name a missing or never-matching input.
+  std::atomic<std::uint64_t> color_arrivals_{0}, depth_arrivals_{0}, info_arrivals_{0};
+  std::uint64_t watched_color_ = 0, watched_depth_ = 0, watched_info_ = 0, watched_synced_ = 0;
+  std::atomic<std::uint64_t> synced_frames_{0};
+  int watchdog_ticks_ = 0;
+
+  // Inference thread and what it owns.
+  LatestFrameSlot<InputFrame> slot_;
+  std::thread worker_;
+  std::unique_ptr<stairnet::Pipeline> pipeline_;
+  stairnet::Detection detection_;
+  DepthLookup depth_lookup_;
+  DebugOverlay overlay_;
+  bool depth_estimate_enabled_ = false;
+
+  // Model state, for connectCb and diagnostics.
+  mutable std::mutex model_mutex_;
+  ModelState model_state_ = ModelState::kLoading;
+  std::string model_status_;
+  std::string device_warning_;
+  stairnet::ModelInfo model_info_;
+
+  // Thresholds from dynamic_reconfigure, applied by the inference thread before its next frame.
+  std::mutex params_mutex_;
+  stairnet::PostProcessParams pending_post_;
+  bool pending_publish_color_ = true;
+  bool params_changed_ = false;
+  bool publish_color_ = true;  // inference thread's copy
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<StairNetConfig>> reconfigure_server_;
+
+  NodeStatistics statistics_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::SteadyTimer diagnostics_timer_;
+};
+
+}  // namespace stairnet_ros

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# `make demo`: replays the generated demo bag through the StairNet nodelet (replay.launch, RViz
+# on a virtual display), prints a summary and writes annotated frames and an RViz screenshot
+# into demo_output/.
+#   scripts/demo.sh [WS]      environment: DEMO_RATE (playback speed, default 1),
+#                             DEMO_MODEL (ONNX model, default models/stairnet_v3_demo.onnx)
+set -euo pipefail
+ws=${1:-build/ws}
+root=$(cd "$(dirname "$0")/.." && pwd)
+ws=$(cd "$ws" && pwd)
+demo_dir="$root/build/demo"
+out_dir="$root/demo_output"
+bag="$demo_dir/stairs.bag"
+rate=${DEMO_RATE:-1.0}
+model=${DEMO_MODEL:-$root/models/stairnet_v3_demo.onnx}
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"  # Debian's python3 for the ROS tools
+set +u
+# shellcheck disable=SC1091
+source "$ws/devel/setup.bash"
+set -u
+
+mkdir -p "$demo_dir" "$out_dir"
+if [ ! -f "$bag" ]; then
+  echo "demo: generating the demo sequence and bag in $demo_dir"
+  "$ws/devel/lib/stairnet_ros/stairnet_synth" sequence --out "$demo_dir/sequence" --frames 150 \
+    --rate 15 --seed 1
+  /usr/bin/python3 "$root/scripts/synth_to_bag.py" "$demo_dir/sequence" "$bag.part"
+  mv "$bag.part" "$bag"
+fi
+if [ ! -f "$model" ]; then
+  echo "demo: the demo model $model is missing; falling back to test/data/tiny_stairnet.onnx" \
+       "(random weights: it finds no stairs)" >&2
+  model="$root/test/data/tiny_stairnet.onnx"
+fi
+
+# A roscore and an X display of our own, so that nothing else on the machine is disturbed.
+free_port() {
+  /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])'
+}
+port=$(free_port)
+export ROS_MASTER_URI="http://localhost:$port"
+display_number=$((90 + RANDOM % 500))
+while [ -e "/tmp/.X11-unix/X$display_number" ] || [ -e "/tmp/.X$display_number-lock" ]; do
+  display_number=$((display_number + 1))
+done
+export DISPLAY=":$display_number"
+export LIBGL_ALWAYS_SOFTWARE=1
+
+pids=()
+cleanup() {
+  # Newest first, each gone before the next: the launch (RViz, nodelet, roscore), then the X
+  # server (RViz aborts when its display vanishes under it).
+  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
+    local pid=${pids[$i]}
+    kill -INT "$pid" 2>/dev/null || continue
+    for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+    kill -KILL "$pid" 2>/dev/null || true
+  done
+}
+trap cleanup EXIT
+
+Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >"$demo_dir/xvfb.log" 2>&1 &
+pids+=($!)
+rm -f "$out_dir"/frame_*.png "$out_dir"/rviz.png "$out_dir"/summary.txt
+# The shipped parameters, but clouds from every 4th depth pixel in both directions: RViz renders
+# with software OpenGL under Xvfb and stalls on full-resolution clouds.
+config="$demo_dir/stairnet_demo.yaml"
+sed 's/^cloud_stride: *[0-9]*/cloud_stride: 4/' "$root/config/stairnet.yaml" >"$config"
+grep -q '^cloud_stride: 4' "$config" || { echo "demo: cloud_stride not found in config" >&2; exit 1; }
+echo "demo: replaying $bag (rate $rate) with model $model"
+roslaunch -p "$port" stairnet_ros replay.launch bag:="$bag" rate:="$rate" paused:=true \
+  gui:=true model_path:="$model" config:="$config" >"$demo_dir/roslaunch.log" 2>&1 &
+pids+=($!)
+
+if ! /usr/bin/python3 "$root/scripts/demo_summary.py" --out "$out_dir" --display "$DISPLAY" \
+     --bag "$bag"; then
+  echo "demo: FAILED; the launch log is $demo_dir/roslaunch.log" >&2
+  tail -n 30 "$demo_dir/roslaunch.log" >&2
+  exit 1
+fi
+echo "demo: outputs in $out_dir (launch log: $demo_dir/roslaunch.log)"

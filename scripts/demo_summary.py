@@ -1,0 +1,236 @@
+#!/usr/bin/python3
+"""The `make demo` observer: waits for the StairNet nodelet of replay.launch (started paused),
+subscribes to its outputs, resumes the bag, takes an RViz screenshot during playback, and after
+the bag prints a summary and writes annotated frames into the output folder.
+
+    scripts/demo_summary.py --out demo_output --bag build/demo/stairs.bag [--display :99]
+
+Run by scripts/demo.sh; needs the roscore, the nodelet and `rosbag play --pause` (node
+/player) of replay.launch.
+"""
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+import cv2
+import numpy as np
+import rosbag
+import rosgraph
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import Image, PointCloud2
+from std_srvs.srv import SetBool
+from visualization_msgs.msg import MarkerArray
+
+try:
+    from stairnet_ros.msg import StairModel
+except ImportError:  # the workspace's devel/setup.bash was not sourced
+    sys.exit("demo_summary: stairnet_ros messages not found: source build/ws/devel/setup.bash")
+
+NODE = "/stairnet"
+PLAYER = "/player"
+
+
+def wall_wait(predicate, timeout, period=0.1):
+    deadline = time.time() + timeout
+    while time.time() < deadline and not rospy.is_shutdown():
+        value = predicate()
+        if value:
+            return value
+        time.sleep(period)
+    return None
+
+
+class Observer(object):
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.models = []
+        self.debug_images = {}  # stamp -> Image
+        self.processing = None  # latest "processing" diagnostics values
+        self.model_status = None
+        rospy.Subscriber(NODE + "/stair_model", StairModel, self.on_model, queue_size=100)
+        rospy.Subscriber(NODE + "/debug_image", Image, self.on_debug, queue_size=10,
+                         buff_size=2 ** 24)
+        # RViz subscribes to these too; listening here keeps the demo independent of RViz.
+        for topic, message_type in (("markers", MarkerArray), ("riser_points", PointCloud2),
+                                    ("tread_points", PointCloud2)):
+            rospy.Subscriber(NODE + "/" + topic, message_type, lambda _: None, queue_size=1,
+                             buff_size=2 ** 24)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics, queue_size=50)
+
+    def on_model(self, model):
+        with self.lock:
+            self.models.append(model)
+
+    def on_debug(self, image):
+        with self.lock:
+            self.debug_images[image.header.stamp] = image
+
+    def on_diagnostics(self, array):
+        with self.lock:
+            for status in array.status:
+                values = {kv.key: kv.value for kv in status.values}
+                if status.name.endswith("stairnet: processing"):
+                    self.processing = values
+                elif status.name.endswith("stairnet: model"):
+                    self.model_status = (status.level, status.message)
+
+
+def node_running(name):
+    try:
+        rosgraph.Master("/demo_summary").lookupNode(name)
+        return True
+    except Exception:  # noqa: BLE001 - not registered (any more)
+        return False
+
+
+def inputs_subscribed():
+    _, subscribers, _ = rosgraph.Master("/demo_summary").getSystemState()
+    for topic, nodes in subscribers:
+        if topic.endswith("/color/image_raw") and any(n.endswith("_manager") for n in nodes):
+            return True
+    return False
+
+
+def screenshot(display, path):
+    env = dict(os.environ, DISPLAY=display)
+    result = subprocess.run(["import", "-window", "root", path], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            universal_newlines=True, timeout=60)
+    if result.returncode != 0:
+        print("demo: RViz screenshot failed: %s" % result.stdout.strip())
+        return False
+    return True
+
+
+def to_bgr(image):
+    array = np.frombuffer(image.data, np.uint8).reshape(image.height, image.step)
+    array = array[:, :image.width * 3].reshape(image.height, image.width, 3)
+    return cv2.cvtColor(array, cv2.COLOR_RGB2BGR)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--frames", type=int, default=6, help="annotated frames to write")
+    parser.add_argument("--display", default=os.environ.get("DISPLAY", ""),
+                        help="X display of RViz for the screenshot (empty: none)")
+    parser.add_argument("--screenshot-at", type=float, default=0.6,
+                        help="take the screenshot at this fraction of the bag's duration")
+    parser.add_argument("--bag", required=True, help="the bag being played (for its length)")
+    args = parser.parse_args(rospy.myargv(sys.argv)[1:])
+    os.makedirs(args.out, exist_ok=True)
+
+    rospy.init_node("demo_summary", disable_signals=True)
+    observer = Observer()
+
+    # WARN "loading ..." first; then OK (loaded) or ERROR (missing / invalid).
+    loaded = wall_wait(lambda: observer.model_status if observer.model_status and
+                       not observer.model_status[1].startswith("loading") else None, 120)
+    if not loaded or loaded[0] != 0:
+        sys.exit("demo: the StairNet model did not load: %s" % (loaded and loaded[1]))
+    print("demo: model: %s" % loaded[1])
+    if not wall_wait(inputs_subscribed, 30):
+        sys.exit("demo: the nodelet never subscribed to the camera topics")
+    rospy.wait_for_service(PLAYER + "/pause_playback", 30)
+    time.sleep(1.0)  # RViz connects its displays
+    rospy.ServiceProxy(PLAYER + "/pause_playback", SetBool)(False)
+    print("demo: playing the bag")
+
+    with rosbag.Bag(args.bag) as bag:
+        shot_stamp = rospy.Time.from_sec(bag.get_start_time() + args.screenshot_at * (
+            bag.get_end_time() - bag.get_start_time()))
+    shot = os.path.join(args.out, "rviz.png")
+    took_shot = False
+    started = time.time()
+    while node_running(PLAYER):
+        with observer.lock:
+            latest = observer.models[-1].header.stamp if observer.models else None
+        if args.display and not took_shot and latest is not None and latest >= shot_stamp:
+            took_shot = screenshot(args.display, shot)
+            if took_shot:
+                print("demo: RViz screenshot %s" % shot)
+        if time.time() - started > 600:
+            sys.exit("demo: the bag did not finish within 10 minutes")
+        time.sleep(0.2)
+
+    # After the bag: the frames in the slot are processed within a second or two.
+    def drained():
+        with observer.lock:
+            values = observer.processing
+        if not values:
+            return None
+        total = int(values["frames processed"]) + int(values["frames dropped"]) + \
+            int(values["frames rejected"])
+        return values if total == int(values["frames in"]) else None
+    time.sleep(2.0)
+    values = wall_wait(drained, 15) or observer.processing
+    if args.display and not took_shot:
+        took_shot = screenshot(args.display, shot)
+
+    with observer.lock:
+        models = list(observer.models)
+        debug_images = dict(observer.debug_images)
+    summary = summarize(values, models)
+    written = write_frames(models, debug_images, args.out, args.frames)
+    summary.append("annotated frames: %s" % (", ".join(written) or "none"))
+    summary.append("RViz screenshot: %s" % (shot if took_shot else "none"))
+    text = "\n".join(summary)
+    print(text)
+    with open(os.path.join(args.out, "summary.txt"), "w") as handle:
+        handle.write(text + "\n")
+    return 0 if models else 1
+
+
+def summarize(values, models):
+    values = values or {}
+    with_stairs = [m for m in models if m.detected]
+    latencies = [m.latency_ms for m in models]
+    lines = [len(m.lines) for m in models]
+    convex = sum(1 for m in models for l in m.lines if l.type == l.CONVEX)
+    steps = [m.step_count for m in models]
+    out = ["==== StairNet demo summary ===="]
+    out.append("frames in: %s   processed: %s   dropped: %s   rejected: %s" % (
+        values.get("frames in", "?"), values.get("frames processed", "?"),
+        values.get("frames dropped", "?"), values.get("frames rejected", "?")))
+    out.append("frames with stairs: %d of %d processed (%.0f %%)" % (
+        len(with_stairs), len(models), 100.0 * len(with_stairs) / max(len(models), 1)))
+    if models:
+        out.append("median latency: %.1f ms (stamp to publish, simulated time); median "
+                   "inference %.1f ms, post-processing %.1f ms" % (
+                       statistics.median(latencies),
+                       statistics.median(m.inference_ms for m in models),
+                       statistics.median(m.postprocess_ms for m in models)))
+        out.append("lines found: %d (%d convex, %d concave), %.1f per frame, up to %d" % (
+            sum(lines), convex, sum(lines) - convex, sum(lines) / len(models), max(lines)))
+        out.append("steps found: %d frames with steps, median %d, up to %d per frame" % (
+            sum(1 for s in steps if s > 0), statistics.median(steps), max(steps)))
+        out.append("points per frame (median): riser %d, tread %d" % (
+            statistics.median(m.riser_point_count for m in models),
+            statistics.median(m.tread_point_count for m in models)))
+    return out
+
+
+def write_frames(models, debug_images, out_dir, count):
+    """Overlays of `count` frames spread over the bag, preferring frames with lines."""
+    candidates = [i for i, m in enumerate(models) if m.header.stamp in debug_images]
+    if not candidates:
+        return []
+    with_lines = [i for i in candidates if models[i].lines] or candidates
+    picks = sorted(set(with_lines[int(k * (len(with_lines) - 1) / max(count - 1, 1))]
+                       for k in range(min(count, len(with_lines)))))
+    written = []
+    for index in picks:
+        path = os.path.join(out_dir, "frame_%03d.png" % index)
+        cv2.imwrite(path, to_bgr(debug_images[models[index].header.stamp]))
+        written.append(os.path.basename(path))
+    return written
+
+
+if __name__ == "__main__":
+    sys.exit(main())

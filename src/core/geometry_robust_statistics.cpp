@@ -1,0 +1,202 @@
+#include "stairnet/geometry/robust_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace stairnet {
+namespace {
+
+std::size_t rankOf(std::size_t count, double fraction) {
+  const double rank = std::floor(fraction * static_cast<double>(count));
+  return std::min(count - 1, static_cast<std::size_t>(std::max(0.0, rank)));
+}
+
+// Ranks low <= high of the two quantiles, as values.
+void twoQuantiles(std::vector<float>& values, double low_fraction, double high_fraction,
+                  std::size_t& low_rank, std::size_t& high_rank, float& low, float& high) {
+  const std::size_t n = values.size();
+  low_rank = rankOf(n, low_fraction);
+  high_rank = std::max(rankOf(n, high_fraction), std::min(n - 1, low_rank + 1));
+  const auto high_it = values.begin() + static_cast<std::ptrdiff_t>(high_rank);
+  std::nth_element(values.begin(), high_it, values.end());
+  high = *high_it;
+  const auto low_it = values.begin() + static_cast<std::ptrdiff_t>(low_rank);
+  std::nth_element(values.begin(), low_it, high_it);
+  low = *low_it;
+}
+
+}  // namespace
+
+EdgeEstimate lowerEdge(std::vector<float>& values, double low_fraction, double high_fraction) {
+  EdgeEstimate result;
+  if (values.size() < 4) return result;
+  std::size_t low_rank = 0, high_rank = 0;
+  float low = 0.0f, high = 0.0f;
+  twoQuantiles(values, low_fraction, high_fraction, low_rank, high_rank, low, high);
+  // The CDF rises (high_rank - low_rank) samples over [low, high]; it reaches zero this far
+  // below `low` when the density is constant near the edge. Ranks count from 0, so the first
+  // sample (rank 0) sits half a sample spacing inside the edge.
+  const double per_sample = (high - low) / static_cast<double>(high_rank - low_rank);
+  result.edge = low - per_sample * (static_cast<double>(low_rank) + 0.5);
+  result.band = high - low;
+  result.band_count = static_cast<int>(high_rank - low_rank);
+  result.valid = true;
+  return result;
+}
+
+EdgeEstimate upperEdge(std::vector<float>& values, double low_fraction, double high_fraction) {
+  for (float& v : values) v = -v;
+  EdgeEstimate result = lowerEdge(values, low_fraction, high_fraction);
+  for (float& v : values) v = -v;
+  result.edge = -result.edge;
+  return result;
+}
+
+void bothEdges(std::vector<float>& values, EdgeEstimate& lower, EdgeEstimate& upper,
+               double low_fraction, double high_fraction) {
+  lower = EdgeEstimate();
+  upper = EdgeEstimate();
+  const std::size_t n = values.size();
+  if (n < 8) return;
+  const auto at = [&](std::size_t rank) { return values.begin() + static_cast<std::ptrdiff_t>(rank); };
+  const std::size_t r1 = rankOf(n, low_fraction);
+  const std::size_t r2 = std::max(rankOf(n, high_fraction), r1 + 1);
+  const std::size_t u1 = n - 1 - r1;  // mirrored ranks from the top
+  const std::size_t u2 = n - 1 - r2;
+  if (!(r2 < u2)) return;
+  // Partition into [0, r2) <= v[r2] <= ... <= v[u2] <= (u2, n).
+  std::nth_element(values.begin(), at(r2), values.end());
+  std::nth_element(at(r2 + 1), at(u2), values.end());
+  std::nth_element(values.begin(), at(r1), at(r2));
+  std::nth_element(at(u2 + 1), at(u1), values.end());
+  const double low_a = values[r1], low_b = values[r2];
+  const double high_a = values[u1], high_b = values[u2];
+  const double gap = static_cast<double>(r2 - r1);
+  lower.edge = low_a - (low_b - low_a) / gap * (static_cast<double>(r1) + 0.5);
+  lower.band = low_b - low_a;
+  lower.band_count = static_cast<int>(r2 - r1);
+  lower.valid = true;
+  upper.edge = high_a + (high_a - high_b) / gap * (static_cast<double>(r1) + 0.5);
+  upper.band = high_a - high_b;
+  upper.band_count = static_cast<int>(r2 - r1);
+  upper.valid = true;
+}
+
+double quantile(std::vector<float>& values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto it = values.begin() + static_cast<std::ptrdiff_t>(rankOf(values.size(), q));
+  std::nth_element(values.begin(), it, values.end());
+  return *it;
+}
+
+double theilSenSlope(const std::vector<double>& x, const std::vector<double>& y,
+                     std::vector<double>& scratch) {
+  scratch.clear();
+  const std::size_t n = std::min(x.size(), y.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dx = x[j] - x[i];
+      if (std::abs(dx) > 1e-9) scratch.push_back((y[j] - y[i]) / dx);
+    }
+  }
+  if (scratch.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
+  std::nth_element(scratch.begin(), mid, scratch.end());
+  return *mid;
+}
+
+double TwoClassSplit::bimodality() const {
+  const int n = low_count + high_count;
+  if (n == 0) return 0.0;
+  const double pooled =
+      std::sqrt((low_count * low_stddev * low_stddev + high_count * high_stddev * high_stddev) / n);
+  return pooled > 0.0 ? separation() / pooled : std::numeric_limits<double>::infinity();
+}
+
+TwoClassSplit otsuSplit(const std::vector<float>& values, double bin_width, double smoothing_width,
+                        std::vector<double>& histogram) {
+  TwoClassSplit split;
+  if (values.size() < 2 || !(bin_width > 0.0)) return split;
+  const auto [min_it, max_it] = std::minmax_element(values.begin(), values.end());
+  const double lo = *min_it;
+  const double range = *max_it - lo;
+  if (!(range > 0.0)) return split;
+  // A few thousand bins at most: the split only needs to land in the gap between clusters.
+  const double width = std::max(bin_width, range / 4096.0);
+  const auto bins = static_cast<std::size_t>(range / width) + 1;
+  histogram.assign(bins, 0.0);
+  for (float v : values) histogram[static_cast<std::size_t>((v - lo) / width)] += 1.0;
+
+  // Otsu: maximise w0 w1 (m0 - m1)^2 over the cut after each bin.
+  double total = 0.0, total_sum = 0.0;
+  for (std::size_t b = 0; b < bins; ++b) {
+    total += histogram[b];
+    total_sum += histogram[b] * static_cast<double>(b);
+  }
+  double w0 = 0.0, sum0 = 0.0, best_score = -1.0;
+  std::size_t best_cut = 0;
+  for (std::size_t b = 0; b + 1 < bins; ++b) {
+    w0 += histogram[b];
+    sum0 += histogram[b] * static_cast<double>(b);
+    const double w1 = total - w0;
+    if (w0 == 0.0 || w1 == 0.0) continue;
+    const double m0 = sum0 / w0;
+    const double m1 = (total_sum - sum0) / w1;
+    const double score = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (score > best_score) {
+      best_score = score;
+      best_cut = b;
+    }
+  }
+  if (best_score < 0.0) return split;
+  split.threshold = lo + static_cast<double>(best_cut + 1) * width;
+
+  // Valley test on the box-smoothed histogram (prefix sums; the histogram holds them after).
+  const auto half = static_cast<std::ptrdiff_t>(std::max(1.0, 0.5 * smoothing_width / width));
+  for (std::size_t b = 1; b < bins; ++b) histogram[b] += histogram[b - 1];
+  const auto smoothed = [&](std::ptrdiff_t b) {
+    const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(bins) - 1;
+    const std::ptrdiff_t hi = std::min(last, b + half);
+    const std::ptrdiff_t lo_bin = b - half - 1;
+    const double upper = histogram[static_cast<std::size_t>(hi)];
+    const double lower = lo_bin >= 0 ? histogram[static_cast<std::size_t>(lo_bin)] : 0.0;
+    return (upper - lower) / static_cast<double>(2 * half + 1);
+  };
+  const auto cut = static_cast<std::ptrdiff_t>(best_cut);
+  double valley = std::numeric_limits<double>::infinity();
+  for (std::ptrdiff_t b = std::max<std::ptrdiff_t>(0, cut - half);
+       b <= std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(bins) - 1, cut + 1 + half); ++b) {
+    valley = std::min(valley, smoothed(b));
+  }
+  double low_peak = 0.0, high_peak = 0.0;
+  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(bins); ++b) {
+    (b <= cut ? low_peak : high_peak) = std::max(b <= cut ? low_peak : high_peak, smoothed(b));
+  }
+  const double lower_peak = std::min(low_peak, high_peak);
+  split.valley_ratio = lower_peak > 0.0 ? valley / lower_peak : 1.0;
+
+  double sum[2] = {0.0, 0.0}, sum_sq[2] = {0.0, 0.0};
+  int count[2] = {0, 0};
+  for (float v : values) {
+    const int side = v >= split.threshold ? 1 : 0;
+    const double d = v - lo;  // centred on lo for numerical range
+    sum[side] += d;
+    sum_sq[side] += d * d;
+    ++count[side];
+  }
+  if (count[0] == 0 || count[1] == 0) return split;
+  const auto stats = [&](int side, double& mean, double& stddev) {
+    const double m = sum[side] / count[side];
+    mean = lo + m;
+    stddev = std::sqrt(std::max(0.0, sum_sq[side] / count[side] - m * m));
+  };
+  split.low_count = count[0];
+  split.high_count = count[1];
+  stats(0, split.low_mean, split.low_stddev);
+  stats(1, split.high_mean, split.high_stddev);
+  split.valid = true;
+  return split;
+}
+
+}  // namespace stairnet

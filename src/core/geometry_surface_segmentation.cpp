@@ -1,0 +1,294 @@
+#include "stairnet/geometry/surface_segmentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <cstdio>
+#include <cstdlib>
+#include <numeric>
+#include <utility>
+
+#include "stairnet/geometry/robust_statistics.hpp"
+
+namespace stairnet {
+namespace {
+constexpr std::size_t kMaxSplitValues = 2048;
+}  // namespace
+
+void SurfacePoints::clear() {
+  points.clear();
+  pixels.clear();
+}
+
+void SurfaceSegmenter::segment(const SurfacePoints& points, SurfaceClass surface,
+                               cv::Size image_size, int stride, const Eigen::Vector3d& up,
+                               const SegmentationParams& params,
+                               std::vector<SurfaceFragment>& fragments,
+                               const Eigen::Vector3d* split_axis) {
+  fragments.clear();
+  labelComponents(points, image_size, stride, params.max_gap);
+  if (static_cast<int>(points.size()) < std::max(params.min_points, 3)) return;
+  resplit(points, surface, up, params, split_axis, fragments);
+}
+
+void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*image_size*/,
+                                       int stride, int max_gap) {
+  order_.clear();
+  component_start_.clear();
+  const int n = static_cast<int>(points.size());
+  if (n == 0) return;
+  stride = std::max(stride, 1);
+
+  // 8-connected components on the cloud's own pixel grid (so a strided cloud stays connected),
+  // across holes of up to max_gap cells: the sensor's depth drops out in speckles, and a
+  // surface's valid pixels alone fall apart into crumbs. Union-find over row runs: a surface of
+  // thousands of pixels is a few runs per row, so this touches each point once and needs no
+  // image-sized buffer. Runs need the points in raster order (the cloud builder's); other
+  // orders are sorted first.
+  max_gap = std::max(max_gap, 0);
+  cell_.resize(static_cast<std::size_t>(n));
+  bool raster = true;
+  for (int i = 0; i < n; ++i) {
+    const cv::Point& pixel = points.pixels[static_cast<std::size_t>(i)];
+    const int row = stride == 1 ? pixel.y : pixel.y / stride;
+    const int col = stride == 1 ? pixel.x : pixel.x / stride;
+    // Columns and rows are below 2^15 for any depth image.
+    cell_[static_cast<std::size_t>(i)] = (row << 15) | col;
+    if (i > 0 && cell_[static_cast<std::size_t>(i)] < cell_[static_cast<std::size_t>(i) - 1]) {
+      raster = false;
+    }
+  }
+  sorted_.resize(static_cast<std::size_t>(n));
+  std::iota(sorted_.begin(), sorted_.end(), 0);
+  if (!raster) {
+    std::stable_sort(sorted_.begin(), sorted_.end(), [this](int a, int b) {
+      return cell_[static_cast<std::size_t>(a)] < cell_[static_cast<std::size_t>(b)];
+    });
+  }
+
+  // Runs: maximal stretches of one row whose columns follow each other (in sorted_ order).
+  runs_.clear();
+  for (int k = 0; k < n;) {
+    const int first = cell_[static_cast<std::size_t>(sorted_[static_cast<std::size_t>(k)])];
+    int last = first;
+    int end = k + 1;
+    while (end < n) {
+      const int cell = cell_[static_cast<std::size_t>(sorted_[static_cast<std::size_t>(end)])];
+      if ((cell >> 15) != (first >> 15) || cell - last > 1 + max_gap) break;
+      last = cell;
+      ++end;
+    }
+    runs_.push_back({first >> 15, first & 0x7fff, last & 0x7fff, k, end - k});
+    k = end;
+  }
+  const int run_count = static_cast<int>(runs_.size());
+  parent_.resize(static_cast<std::size_t>(run_count));
+  std::iota(parent_.begin(), parent_.end(), 0);
+  int* parent = parent_.data();
+  const auto find = [parent](int i) {
+    while (parent[i] != i) {
+      parent[i] = parent[parent[i]];  // path halving
+      i = parent[i];
+    }
+    return i;
+  };
+  const auto join = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  // Each run joins the runs of the rows up to max_gap + 1 above whose columns come within
+  // max_gap + 1 of it (diagonal neighbours included).
+  const int rows = runs_.empty() ? 0 : runs_.back().row + 1;
+  row_first_run_.assign(static_cast<std::size_t>(rows) + 1, -1);
+  for (int r = run_count - 1; r >= 0; --r) {
+    row_first_run_[static_cast<std::size_t>(runs_[static_cast<std::size_t>(r)].row)] = r;
+  }
+  const int reach = 1 + max_gap;
+  for (int r = 0; r < run_count; ++r) {
+    const Run& run = runs_[static_cast<std::size_t>(r)];
+    for (int row = std::max(0, run.row - reach); row < run.row; ++row) {
+      for (int a = row_first_run_[static_cast<std::size_t>(row)];
+           a >= 0 && a < run_count && runs_[static_cast<std::size_t>(a)].row == row; ++a) {
+        const Run& above = runs_[static_cast<std::size_t>(a)];
+        if (above.last_col < run.first_col - reach) continue;
+        if (above.first_col > run.last_col + reach) break;
+        join(r, a);
+      }
+    }
+  }
+
+  // Compact component ids (1-based, so that component_start_ keeps label 0 empty), counts,
+  // and the points grouped by component, in raster order within each.
+  component_of_.resize(static_cast<std::size_t>(run_count));
+  int label_count = 1;
+  for (int r = 0; r < run_count; ++r) {
+    const int root = find(r);
+    component_of_[static_cast<std::size_t>(r)] =
+        root == r ? label_count++ : component_of_[static_cast<std::size_t>(root)];
+  }
+  component_start_.assign(static_cast<std::size_t>(label_count) + 1, 0);
+  for (int r = 0; r < run_count; ++r) {
+    component_start_[static_cast<std::size_t>(component_of_[static_cast<std::size_t>(r)]) + 1] +=
+        runs_[static_cast<std::size_t>(r)].count;
+  }
+  for (int label = 0; label < label_count; ++label) {
+    component_start_[static_cast<std::size_t>(label) + 1] +=
+        component_start_[static_cast<std::size_t>(label)];
+  }
+  order_.resize(static_cast<std::size_t>(n));
+  component_fill_.assign(component_start_.begin(), component_start_.end() - 1);
+  for (int r = 0; r < run_count; ++r) {
+    const Run& run = runs_[static_cast<std::size_t>(r)];
+    int& fill = component_fill_[static_cast<std::size_t>(component_of_[static_cast<std::size_t>(r)])];
+    std::copy_n(sorted_.begin() + run.begin, run.count, order_.begin() + fill);
+    fill += run.count;
+  }
+}
+
+bool SurfaceSegmenter::dominantNormal(const SurfacePoints& points, SurfaceClass surface,
+                                      const Eigen::Vector3d& up, const SegmentationParams& params,
+                                      int max_components, Eigen::Vector3d& normal) {
+  // The largest components, biggest first.
+  std::vector<std::pair<int, std::size_t>> sizes;
+  for (std::size_t label = 1; label + 1 < component_start_.size(); ++label) {
+    const int count = component_start_[label + 1] - component_start_[label];
+    if (count >= params.min_points) sizes.emplace_back(count, label);
+  }
+  std::sort(sizes.begin(), sizes.end(), std::greater<>());
+  if (static_cast<int>(sizes.size()) > max_components) sizes.resize(static_cast<std::size_t>(max_components));
+  NormalPrior prior;
+  prior.direction = up;
+  prior.max_angle_rad = params.max_tilt_rad;
+  prior.constrained = params.constrain_normals;
+  prior.kind = surface == kTread ? NormalPrior::Kind::kParallel : NormalPrior::Kind::kPerpendicular;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& [count, label] : sizes) {
+    const PlaneFitResult fit = fitter_.fit(points.points, order_.data() + component_start_[label],
+                                           static_cast<std::size_t>(count), prior);
+    if (!fit.valid) continue;
+    Eigen::Vector3d n = fit.plane.normal - fit.plane.normal.dot(up) * up;
+    if (n.norm() < 1e-6) continue;
+    n.normalize();
+    if (n.dot(sum) < 0.0) n = -n;
+    const double ratio = static_cast<double>(fit.inlier_count) / std::max(1, fit.point_count);
+    sum += fit.inlier_count * ratio * n;
+  }
+  if (sum.norm() < 1e-9) return false;
+  normal = sum.normalized();
+  return true;
+}
+
+void SurfaceSegmenter::resplit(const SurfacePoints& points, SurfaceClass surface,
+                               const Eigen::Vector3d& up, const SegmentationParams& params,
+                               const Eigen::Vector3d* split_axis,
+                               std::vector<SurfaceFragment>& fragments) {
+  fragments.clear();
+  // Splitting only reorders points inside their component, so the components stay contiguous.
+  for (std::size_t label = 1; label + 1 < component_start_.size(); ++label) {
+    const int begin = component_start_[label];
+    const int count = component_start_[label + 1] - begin;
+    if (std::getenv("GEOM_DEBUG") && count >= 50) std::fprintf(stderr, "DBG comp %s %d\n", surface==kTread?"tread":"riser", count);
+    if (count < params.min_points) continue;
+    splitAndFit(points, surface, up, params, split_axis, begin, count, 0, fragments);
+  }
+}
+
+void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass surface,
+                                   const Eigen::Vector3d& up, const SegmentationParams& params,
+                                   const Eigen::Vector3d* split_axis, int begin, int count,
+                                   int depth, std::vector<SurfaceFragment>& fragments) {
+  if (count < params.min_points) { if (std::getenv("GEOM_DEBUG")) std::fprintf(stderr, "DBG small leaf %d depth %d\n", count, depth); return; }
+  int* indices = order_.data() + begin;
+  const auto size = static_cast<std::size_t>(count);
+
+  NormalPrior prior;
+  prior.direction = up;
+  prior.max_angle_rad = params.max_tilt_rad;
+  prior.kind = surface == kTread ? NormalPrior::Kind::kParallel : NormalPrior::Kind::kPerpendicular;
+  prior.constrained = params.constrain_normals;
+
+  // Treads stack along up. Risers stack along their own horizontal normal, which the dominant
+  // riser of a merged component gives.
+  PlaneFitResult riser_fit;
+  bool riser_fitted = false;
+  Eigen::Vector3d axis = up;
+  if (surface == kRiser && split_axis != nullptr) {
+    axis = *split_axis;
+  } else if (surface == kRiser) {
+    riser_fitted = true;
+    riser_fit = fitter_.fit(points.points, indices, size, prior);
+    Eigen::Vector3d normal = riser_fit.valid ? riser_fit.plane.normal : Eigen::Vector3d::Zero();
+    if (!riser_fit.valid) {
+      for (std::size_t i = 0; i < size; ++i) normal += points.ray(indices[i]).cast<double>();
+    }
+    axis = normal - normal.dot(up) * up;
+    if (axis.norm() < 1e-6) return;
+    axis.normalize();
+  }
+
+  // The split is decided on an even thinning (a few thousand values place a threshold in a
+  // gap as well as all of them); the partition below moves every point.
+  const std::size_t step = std::max<std::size_t>(1, (size + kMaxSplitValues - 1) / kMaxSplitValues);
+  coordinates_.clear();
+  const Eigen::Vector3f axis_f = axis.cast<float>();
+  for (std::size_t i = 0; i < size; i += step) {
+    coordinates_.push_back(axis_f.dot(points.points[indices[i]]));
+  }
+  const TwoClassSplit split =
+      otsuSplit(coordinates_, params.histogram_bin, params.min_separation, histogram_);
+  const bool can_split =
+      depth < params.max_depth && split.valid && split.separation() >= params.min_separation;
+  const auto split_here = [&]() {
+    const auto threshold = static_cast<float>(split.threshold);
+    int* middle = std::partition(indices, indices + count, [&](int index) {
+      return axis_f.dot(points.points[static_cast<std::size_t>(index)]) < threshold;
+    });
+    const int low_count = static_cast<int>(middle - indices);
+    splitAndFit(points, surface, up, params, split_axis, begin, low_count, depth + 1, fragments);
+    splitAndFit(points, surface, up, params, split_axis, begin + low_count, count - low_count,
+                depth + 1, fragments);
+  };
+  if (can_split && (split.valley_ratio <= params.max_valley_ratio ||
+                    split.bimodality() >= params.min_bimodality)) {
+    if (std::getenv("GEOM_DEBUG")) std::fprintf(stderr, "DBG split %d depth %d sep %.3f valley %.2f bimod %.2f\n", count, depth, split.separation(), split.valley_ratio, split.bimodality());
+    split_here();
+    return;
+  }
+
+  SurfaceFragment fragment;
+  fragment.surface = surface;
+  fragment.begin = begin;
+  fragment.count = count;
+  fragment.fit = riser_fitted ? riser_fit : fitter_.fit(points.points, indices, size, prior);
+  // A plane that explains too few of the points, or whose residuals are larger than depth
+  // noise explains at its distance, is several surfaces whose clusters the noise blurred
+  // together (distant treads of a descending flight) or that Otsu's single cut could not
+  // separate (a row of risers above the camera): split anyway. Pieces of one surface cut apart
+  // here are merged again by position later.
+  const double distance_sq = fragment.fit.valid
+                                 ? (fragment.fit.centroid - params.camera_centre).squaredNorm()
+                                 : 0.0;
+  const bool too_rough =
+      fragment.fit.valid && fragment.fit.residual_rms > params.max_residual_rms +
+                                                            params.max_residual_rms_per_m2 *
+                                                                distance_sq;
+  if (can_split && (!fragment.fit.valid || fragment.inlierRatio() < params.min_single_ratio ||
+                    too_rough)) {
+    split_here();
+    return;
+  }
+  const bool dbg = std::getenv("GEOM_DEBUG") != nullptr;
+  if (dbg) std::fprintf(stderr, "DBG %s count %d depth %d split valid %d sep %.3f valley %.2f bimod %.2f fit %d ratio %.3f rms %.4f c %.2f %.2f %.2f free_tilt %.2f\n", surface==kTread?"tread":"riser", count, depth, split.valid, split.separation(), split.valley_ratio, split.bimodality(), fragment.fit.valid, fragment.inlierRatio(), fragment.fit.residual_rms, fragment.fit.centroid.x(), fragment.fit.centroid.y(), fragment.fit.centroid.z(), fragment.fit.free_tilt_rad);
+  if (!fragment.fit.valid || fragment.inlierRatio() < params.min_inlier_ratio) return;
+  if (too_rough) {
+    if (dbg) std::fprintf(stderr, "DBG  -> dropped rms (limit %.4f)\n", params.max_residual_rms + params.max_residual_rms_per_m2 * distance_sq);
+    return;
+  }
+  Eigen::Vector3d view = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < size; i += 16) view += points.ray(indices[i]).cast<double>();
+  if (!fragment.fit.plausible(prior, view.normalized())) { if (dbg) std::fprintf(stderr, "DBG  -> implausible\n"); return; }
+  fragments.push_back(fragment);
+}
+
+}  // namespace stairnet

@@ -1,0 +1,129 @@
+#include "stairnet_ros/depth_lookup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace stairnet_ros {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::string sizeText(cv::Size size) {
+  return std::to_string(size.width) + "x" + std::to_string(size.height);
+}
+
+}  // namespace
+
+void DepthLookup::reset(const cv::Mat& depth, const stairnet::PinholeIntrinsics& intrinsics,
+                        cv::Size color_size, double min_depth, double max_depth) {
+  if (depth.type() != CV_16UC1 && depth.type() != CV_32FC1) {
+    throw std::invalid_argument("DepthLookup: depth type " + cv::typeToString(depth.type()) +
+                                " is not 16UC1 (mm) or 32FC1 (m)");
+  }
+  if (intrinsics.size() != depth.size()) {
+    throw std::invalid_argument("DepthLookup: intrinsics are for " + sizeText(intrinsics.size()) +
+                                " but the depth image is " + sizeText(depth.size()));
+  }
+  if (color_size.width <= 0 || color_size.height <= 0) {
+    throw std::invalid_argument("DepthLookup: colour image size " + sizeText(color_size) +
+                                " is empty");
+  }
+  depth_ = depth;
+  intrinsics_ = intrinsics;
+  millimetres_ = depth.type() == CV_16UC1;
+  scale_x_ = static_cast<double>(depth.cols) / color_size.width;
+  scale_y_ = static_cast<double>(depth.rows) / color_size.height;
+  min_depth_ = min_depth;
+  max_depth_ = max_depth;
+}
+
+float DepthLookup::depthAt(int col, int row) const {
+  if (col < 0 || row < 0 || col >= depth_.cols || row >= depth_.rows) {
+    return kNaN;
+  }
+  const float z =
+      millimetres_ ? depth_.at<std::uint16_t>(row, col) * 0.001f : depth_.at<float>(row, col);
+  // The negated comparison also rejects NaN.
+  if (!(z >= min_depth_ && z <= max_depth_) || z <= 0.0f) {
+    return kNaN;
+  }
+  return z;
+}
+
+cv::Point2f DepthLookup::toDepthCoordinates(cv::Point2f color_point) const {
+  return {static_cast<float>(color_point.x * scale_x_ - 0.5),
+          static_cast<float>(color_point.y * scale_y_ - 0.5)};
+}
+
+cv::Point DepthLookup::toDepthPixel(cv::Point2f color_point) const {
+  const cv::Point2f p = toDepthCoordinates(color_point);
+  return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+}
+
+void DepthLookup::collectWindow(cv::Point center, int radius) const {
+  for (int row = center.y - radius; row <= center.y + radius; ++row) {
+    for (int col = center.x - radius; col <= center.x + radius; ++col) {
+      const float z = depthAt(col, row);
+      if (!std::isnan(z)) {
+        samples_.push_back(z);
+      }
+    }
+  }
+}
+
+float DepthLookup::takeMedian() const {
+  if (samples_.empty()) {
+    return kNaN;
+  }
+  const auto middle = samples_.begin() + samples_.size() / 2;
+  std::nth_element(samples_.begin(), middle, samples_.end());
+  return *middle;
+}
+
+float DepthLookup::medianAround(cv::Point2f color_point, int radius) const {
+  samples_.clear();
+  collectWindow(toDepthPixel(color_point), std::max(radius, 0));
+  return takeMedian();
+}
+
+float DepthLookup::medianNearStart(cv::Point2f a, cv::Point2f b, double fraction,
+                                   int radius) const {
+  samples_.clear();
+  const cv::Point2f da = toDepthCoordinates(a);
+  const cv::Point2f db = toDepthCoordinates(b);
+  const double length = std::hypot(db.x - da.x, db.y - da.y);
+  // One sample per depth pixel along the covered part, at least the endpoint itself.
+  const int steps =
+      std::max(1, static_cast<int>(std::ceil(length * std::clamp(fraction, 0.0, 1.0))));
+  const double step_fraction = length > 0.0 ? 1.0 / length : 0.0;
+  radius = std::max(radius, 0);
+  for (int i = 0; i < steps; ++i) {
+    const double t = std::min(i * step_fraction, 1.0);
+    const cv::Point center(static_cast<int>(std::lround(da.x + t * (db.x - da.x))),
+                           static_cast<int>(std::lround(da.y + t * (db.y - da.y))));
+    collectWindow(center, radius);
+  }
+  return takeMedian();
+}
+
+cv::Point3f DepthLookup::backProject(cv::Point2f color_point, float z) const {
+  const cv::Point2f p = toDepthCoordinates(color_point);
+  return {static_cast<float>((p.x - intrinsics_.cx) / intrinsics_.fx * z),
+          static_cast<float>((p.y - intrinsics_.cy) / intrinsics_.fy * z), z};
+}
+
+int DepthLookup::countValid(int stride) const {
+  stride = std::max(stride, 1);
+  int valid = 0;
+  for (int row = 0; row < depth_.rows; row += stride) {
+    for (int col = 0; col < depth_.cols; col += stride) {
+      valid += std::isnan(depthAt(col, row)) ? 0 : 1;
+    }
+  }
+  return valid;
+}
+
+}  // namespace stairnet_ros

@@ -1,0 +1,357 @@
+#include "stairnet_ros/stair_geometry_stage.hpp"
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <tf2_eigen/tf2_eigen.h>
+
+#include "stairnet/stopwatch.hpp"
+
+namespace stairnet_ros {
+namespace {
+
+geometry_msgs::Point toPoint(const Eigen::Vector3d& p) {
+  geometry_msgs::Point point;
+  point.x = p.x();
+  point.y = p.y();
+  point.z = p.z();
+  return point;
+}
+
+float toFloat(double v) { return static_cast<float>(v); }
+
+std_msgs::ColorRGBA color(float r, float g, float b, float a) {
+  std_msgs::ColorRGBA c;
+  c.r = r;
+  c.g = g;
+  c.b = b;
+  c.a = a;
+  return c;
+}
+
+void moveLinePoint(geometry_msgs::Point& point, const Eigen::Isometry3d& target_from_camera) {
+  const Eigen::Vector3d p(point.x, point.y, point.z);
+  if (!p.allFinite()) return;
+  point = toPoint(target_from_camera * p);
+}
+
+}  // namespace
+
+const char* gravitySourceName(GravitySource source) {
+  switch (source) {
+    case GravitySource::kTf:
+      return "tf";
+    case GravitySource::kImu:
+      return "imu";
+    case GravitySource::kNone:
+      break;
+  }
+  return "none";
+}
+
+StairGeometryParams readStairGeometryParams(const ros::NodeHandle& nh) {
+  StairGeometryParams p;
+  nh.param("stair_geometry", p.enabled, p.enabled);
+  nh.param("target_frame", p.target_frame, p.target_frame);
+  nh.param("fixed_frame", p.fixed_frame, p.fixed_frame);
+  nh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
+  nh.param("imu_time_constant", p.imu_time_constant, p.imu_time_constant);
+  nh.param("imu_max_age", p.imu_max_age, p.imu_max_age);
+  nh.param("track_stairs", p.track, p.track);
+  nh.param("min_rise", p.model.min_rise, p.model.min_rise);
+  nh.param("max_rise", p.model.max_rise, p.model.max_rise);
+  nh.param("min_run", p.model.min_run, p.model.min_run);
+  nh.param("max_run", p.model.max_run, p.model.max_run);
+  nh.param("max_tread_tilt_deg", p.model.max_tread_tilt_deg, p.model.max_tread_tilt_deg);
+  nh.param("max_riser_tilt_deg", p.model.max_riser_tilt_deg, p.model.max_riser_tilt_deg);
+  nh.param("min_surface_pixels", p.model.min_surface_pixels, p.model.min_surface_pixels);
+  nh.param("track_timeout", p.tracker.timeout_s, p.tracker.timeout_s);
+  nh.param("track_min_hits", p.tracker.min_hits, p.tracker.min_hits);
+  if (!(p.model.min_rise > 0.0 && p.model.min_rise < p.model.max_rise &&
+        p.model.min_run > 0.0 && p.model.min_run < p.model.max_run)) {
+    ROS_WARN("stair geometry: rise/run limits [%g, %g] / [%g, %g] m are not valid ranges; "
+             "using the defaults",
+             p.model.min_rise, p.model.max_rise, p.model.min_run, p.model.max_run);
+    const stairnet::StairModelParams defaults;
+    p.model.min_rise = defaults.min_rise;
+    p.model.max_rise = defaults.max_rise;
+    p.model.min_run = defaults.min_run;
+    p.model.max_run = defaults.max_run;
+  }
+  return p;
+}
+
+StairGeometryStage::StairGeometryStage(StairGeometryParams params,
+                                       std::shared_ptr<tf2_ros::Buffer> tf)
+    : params_(std::move(params)),
+      tf_(std::move(tf)),
+      estimator_(params_.model),
+      tracker_(params_.tracker) {}
+
+void StairGeometryStage::imuCallback(const sensor_msgs::ImuConstPtr& imu) {
+  const Eigen::Vector3d accel(imu->linear_acceleration.x, imu->linear_acceleration.y,
+                              imu->linear_acceleration.z);
+  if (!accel.allFinite() || accel.norm() < 1.0) return;  // free fall or garbage: no "up"
+  std::lock_guard<std::mutex> lock(imu_mutex_);
+  if (!have_imu_ || imu->header.frame_id != imu_frame_) {
+    imu_accel_ = accel;
+  } else {
+    // First-order low-pass: walking shakes the accelerometer, gravity stays.
+    const double dt = std::max(0.0, (imu->header.stamp - imu_stamp_).toSec());
+    const double alpha = 1.0 - std::exp(-dt / std::max(1e-3, params_.imu_time_constant));
+    imu_accel_ += alpha * (accel - imu_accel_);
+  }
+  imu_frame_ = imu->header.frame_id;
+  imu_stamp_ = imu->header.stamp;
+  have_imu_ = true;
+}
+
+FrameGeometry StairGeometryStage::frameGeometry(const std_msgs::Header& camera_header) {
+  FrameGeometry geometry;
+  geometry.frame_id = camera_header.frame_id;
+  std::string problem;
+  if (tf_) {
+    try {
+      const geometry_msgs::TransformStamped t =
+          tf_->lookupTransform(params_.target_frame, camera_header.frame_id, camera_header.stamp,
+                               ros::Duration(params_.tf_timeout));
+      geometry.frame_id = params_.target_frame;
+      geometry.target_from_camera = tf2::transformToEigen(t);
+      geometry.gravity = -Eigen::Vector3d::UnitZ();
+      geometry.source = GravitySource::kTf;
+    } catch (const tf2::TransformException& error) {
+      problem = "no tf " + params_.target_frame + " <- " + camera_header.frame_id + ": " +
+                error.what();
+    }
+  } else {
+    problem = "tf disabled";
+  }
+  if (geometry.source == GravitySource::kNone) {
+    std::lock_guard<std::mutex> lock(imu_mutex_);
+    const bool fresh = have_imu_ &&
+                       std::abs((camera_header.stamp - imu_stamp_).toSec()) <= params_.imu_max_age;
+    if (fresh) {
+      // The accelerometer reads the reaction to gravity: up. Its frame's rotation to the camera
+      // from tf when there is one, else the D435i's IMU frames share the optical orientation.
+      Eigen::Matrix3d camera_from_imu = Eigen::Matrix3d::Identity();
+      if (tf_ && imu_frame_ != camera_header.frame_id) {
+        try {
+          camera_from_imu = tf2::transformToEigen(
+                                tf_->lookupTransform(camera_header.frame_id, imu_frame_,
+                                                     ros::Time(0)))
+                                .linear();
+        } catch (const tf2::TransformException&) {
+        }
+      }
+      geometry.gravity = -(camera_from_imu * imu_accel_).normalized();
+      geometry.source = GravitySource::kImu;
+    }
+  }
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  tf_problem_ = problem;
+  last_source_ = geometry.source;
+  return geometry;
+}
+
+bool StairGeometryStage::process(const stairnet::Detection& detection,
+                                 const stairnet::PinholeIntrinsics& depth_intrinsics,
+                                 const cv::Size& color_size, const std_msgs::Header& camera_header,
+                                 StairModel& model, visualization_msgs::MarkerArray* markers,
+                                 StairModel* tracked) {
+  if (!params_.enabled) return false;
+  stairnet::Stopwatch watch;
+  const FrameGeometry geometry = frameGeometry(camera_header);
+  stairnet::StairObservation observation;
+  observation.clouds = &detection.clouds;
+  observation.lines = &detection.lines;
+  observation.intrinsics = depth_intrinsics;
+  observation.line_image_size = color_size;
+  observation.target_from_camera = geometry.target_from_camera;
+  observation.gravity = geometry.gravity;
+  observation.gravity_aligned = geometry.source != GravitySource::kNone;
+  estimator_.estimate(observation, estimate_);
+
+  // The whole message moves into the geometry's frame: lines' 3D endpoints too.
+  model.header.frame_id = geometry.frame_id;
+  for (StairLine& line : model.lines) {
+    moveLinePoint(line.start, geometry.target_from_camera);
+    moveLinePoint(line.end, geometry.target_from_camera);
+  }
+  fillGeometryFields(estimate_, model);
+  model.detected = model.detected || estimate_.detected;
+  if (estimate_.detected) model.confidence = std::max(model.confidence, toFloat(estimate_.confidence));
+
+  std_msgs::Header geometry_header = camera_header;
+  geometry_header.frame_id = geometry.frame_id;
+  if (markers) appendGeometryMarkers(estimate_, geometry_header, 0, false, *markers);
+
+  bool have_tracked = false;
+  std::string tracking_problem;
+  if (params_.track && tracked && geometry.source == GravitySource::kTf && tf_) {
+    try {
+      const Eigen::Isometry3d fixed_from_target = tf2::transformToEigen(tf_->lookupTransform(
+          params_.fixed_frame, params_.target_frame, camera_header.stamp,
+          ros::Duration(params_.tf_timeout)));
+      const stairnet::StairEstimate in_fixed = transformEstimate(estimate_, fixed_from_target);
+      const Eigen::Vector3d robot = fixed_from_target.translation();
+      last_track_id_ = tracker_.update(in_fixed, camera_header.stamp.toSec(), robot);
+      have_tracked = tracker_.tracked(tracked_, robot);
+      *tracked = StairModel();
+      tracked->header.stamp = camera_header.stamp;
+      tracked->header.frame_id = params_.fixed_frame;
+      if (have_tracked) {
+        fillGeometryFields(tracked_, *tracked);
+        tracked->detected = true;
+        tracked->confidence = toFloat(tracked_.confidence);
+      }
+      tracked->inference_ms = model.inference_ms;
+      tracked->postprocess_ms = model.postprocess_ms;
+      std_msgs::Header fixed_header = camera_header;
+      fixed_header.frame_id = params_.fixed_frame;
+      if (markers) appendGeometryMarkers(tracked_, fixed_header, 10, true, *markers);
+      have_tracked = true;  // publish "nothing tracked" too, so subscribers see the loss
+    } catch (const tf2::TransformException& error) {
+      tracking_problem = "no tf " + params_.fixed_frame + " <- " + params_.target_frame + ": " +
+                         error.what();
+    }
+  } else if (params_.track && tracked) {
+    tracking_problem = "tracking needs tf " + params_.fixed_frame + " <- " + params_.target_frame;
+  }
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  tracking_problem_ = tracking_problem;
+  last_geometry_ms_ = watch.lap();
+  ++frames_;
+  return have_tracked;
+}
+
+void StairGeometryStage::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) const {
+  std::lock_guard<std::mutex> lock(status_mutex_);
+  using diagnostic_msgs::DiagnosticStatus;
+  if (!params_.enabled) {
+    status.summary(DiagnosticStatus::OK, "3D stair model disabled (~stair_geometry: false)");
+    return;
+  }
+  if (frames_ == 0) {
+    status.summary(DiagnosticStatus::OK, "no frame yet");
+  } else if (last_source_ == GravitySource::kNone) {
+    status.summary(DiagnosticStatus::WARN,
+                   "no gravity (no tf to " + params_.target_frame +
+                       ", no recent IMU): stair geometry in the camera frame, up from the treads");
+  } else if (!tracking_problem_.empty()) {
+    status.summary(DiagnosticStatus::WARN, tracking_problem_);
+  } else {
+    status.summary(DiagnosticStatus::OK, std::string("gravity from ") +
+                                             gravitySourceName(last_source_));
+  }
+  status.add("gravity source", gravitySourceName(last_source_));
+  status.add("target frame", params_.target_frame);
+  status.add("fixed frame", params_.fixed_frame);
+  if (!tf_problem_.empty()) status.add("tf", tf_problem_);
+  status.add("geometry ms", last_geometry_ms_);
+  status.add("tracked stair id", last_track_id_);
+  status.add("tracks", tracker_.trackCount());
+}
+
+void fillGeometryFields(const stairnet::StairEstimate& e, StairModel& model) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  model.stair_id = e.stair_id;
+  model.gravity_aligned = e.gravity_aligned;
+  model.direction = static_cast<std::uint8_t>(e.direction);
+  model.step_count = static_cast<std::uint32_t>(e.step_count);
+  model.mean_rise = e.detected ? toFloat(e.mean_rise) : nan;
+  model.mean_run = e.detected ? toFloat(e.mean_run) : nan;
+  model.width = e.detected ? toFloat(e.width) : nan;
+  model.mean_rise_stddev = e.detected ? toFloat(e.mean_rise_stddev) : nan;
+  model.mean_run_stddev = e.detected ? toFloat(e.mean_run_stddev) : nan;
+  model.distance_to_first_step = e.detected ? toFloat(e.distance_to_first_step) : nan;
+  if (e.detected) {
+    model.stair_pose.position = toPoint(e.stair_pose.translation());
+    const Eigen::Quaterniond q(e.stair_pose.linear());
+    model.stair_pose.orientation.x = q.x();
+    model.stair_pose.orientation.y = q.y();
+    model.stair_pose.orientation.z = q.z();
+    model.stair_pose.orientation.w = q.w();
+  } else {
+    model.stair_pose = geometry_msgs::Pose();
+    model.stair_pose.orientation.w = 1.0;
+  }
+  model.steps.clear();
+  if (!e.detected) return;
+  for (const stairnet::StairStepEstimate& s : e.steps) {
+    StairStep step;
+    step.index = static_cast<std::uint32_t>(s.index);
+    step.rise = toFloat(s.rise);
+    step.run = toFloat(s.run);
+    step.width = toFloat(s.width);
+    step.rise_stddev = toFloat(s.rise_stddev);
+    step.run_stddev = toFloat(s.run_stddev);
+    step.width_stddev = toFloat(s.width_stddev);
+    step.nosing_start = toPoint(s.nosing_start);
+    step.nosing_end = toPoint(s.nosing_end);
+    if (s.has_tread) {
+      const Eigen::Vector4d c = s.tread_plane.coefficients();
+      for (int i = 0; i < 4; ++i) step.tread_plane[static_cast<std::size_t>(i)] = c[i];
+    }
+    if (s.has_riser) {
+      const Eigen::Vector4d c = s.riser_plane.coefficients();
+      for (int i = 0; i < 4; ++i) step.riser_plane[static_cast<std::size_t>(i)] = c[i];
+    }
+    step.tread_point_count = static_cast<std::uint32_t>(s.tread_point_count);
+    step.riser_point_count = static_cast<std::uint32_t>(s.riser_point_count);
+    model.steps.push_back(step);
+  }
+}
+
+void appendGeometryMarkers(const stairnet::StairEstimate& e, const std_msgs::Header& header,
+                           int id_base, bool tracked, visualization_msgs::MarkerArray& markers) {
+  using visualization_msgs::Marker;
+  Marker treads, nosings, axes;
+  for (Marker* m : {&treads, &nosings, &axes}) {
+    m->header = header;
+    m->ns = "stair_geometry";
+    m->pose.orientation.w = 1.0;
+    m->action = e.detected ? Marker::ADD : Marker::DELETE;
+  }
+  treads.id = id_base;
+  nosings.id = id_base + 1;
+  axes.id = id_base + 2;
+  treads.type = Marker::TRIANGLE_LIST;
+  treads.scale.x = treads.scale.y = treads.scale.z = 1.0;
+  treads.color = tracked ? color(0.2f, 0.8f, 0.3f, 0.35f) : color(0.9f, 0.8f, 0.2f, 0.35f);
+  nosings.type = Marker::LINE_LIST;
+  nosings.scale.x = tracked ? 0.03 : 0.02;
+  nosings.color = tracked ? color(0.1f, 0.9f, 0.2f, 1.0f) : color(1.0f, 0.6f, 0.0f, 1.0f);
+  axes.type = Marker::LINE_LIST;
+  axes.scale.x = 0.015;
+  if (e.detected) {
+    const Eigen::Vector3d climb = e.climbDirection();
+    for (const stairnet::StairStepEstimate& s : e.steps) {
+      nosings.points.push_back(toPoint(s.nosing_start));
+      nosings.points.push_back(toPoint(s.nosing_end));
+      // The tread from its nosing back by its run (or as far as it was seen).
+      double depth = std::isfinite(s.run) ? s.run : s.visible_depth;
+      if (!std::isfinite(depth) || depth <= 0.0) depth = std::isfinite(e.mean_run) ? e.mean_run : 0.25;
+      const Eigen::Vector3d a = s.nosing_start, b = s.nosing_end;
+      const Eigen::Vector3d c = b + depth * climb, d = a + depth * climb;
+      for (const Eigen::Vector3d& p : {a, b, c, a, c, d}) treads.points.push_back(toPoint(p));
+    }
+    const Eigen::Vector3d origin = e.stair_pose.translation();
+    const std_msgs::ColorRGBA axis_colors[3] = {color(1, 0, 0, 1), color(0, 1, 0, 1),
+                                                color(0, 0, 1, 1)};
+    for (int i = 0; i < 3; ++i) {
+      axes.points.push_back(toPoint(origin));
+      axes.points.push_back(toPoint(origin + 0.3 * e.stair_pose.linear().col(i)));
+      axes.colors.push_back(axis_colors[i]);
+      axes.colors.push_back(axis_colors[i]);
+    }
+    // An empty list marker is invalid in rviz: keep it away when nothing went in.
+    if (treads.points.empty()) treads.action = Marker::DELETE;
+    if (nosings.points.empty()) nosings.action = Marker::DELETE;
+  }
+  markers.markers.push_back(treads);
+  markers.markers.push_back(nosings);
+  markers.markers.push_back(axes);
+}
+
+}  // namespace stairnet_ros

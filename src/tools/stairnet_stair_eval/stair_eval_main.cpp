@@ -1,0 +1,456 @@
+// stairnet_stair_eval: accuracy of the 3D stair model on generated scenes with exact ground
+// truth (`make eval`). For each scene the geometry runs on (a) the ground-truth class mask with
+// the generator's D435i-like noisy depth and, with --model, (b) the network's own mask and lines
+// (stairnet::Pipeline). Prints errors by distance bin; --json writes them too.
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "eval_statistics.hpp"
+#include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/pipeline.hpp"
+#include "stairnet/stopwatch.hpp"
+#include "stairnet/surface_cloud.hpp"
+#include "stairnet/synth/frame_generator.hpp"
+#include "stairnet/synth/scene_parameters.hpp"
+#include "stairnet/synth/seeded_random.hpp"
+
+namespace stairnet {
+namespace {
+
+struct Options {
+  int scenes = 200;
+  unsigned long long seed = 1;
+  std::string model;
+  std::string device = "cpu";
+  std::string json;
+  int stride = 1;
+  bool gt_lines = false;
+  bool verbose = false;
+  int only = -1;  // evaluate just this scene index, printing every step
+};
+
+void usage() {
+  std::cerr << "usage: stairnet_stair_eval [--scenes N] [--seed S] [--model FILE.onnx] [--device D]\n"
+               "                           [--stride K] [--gt-lines] [--json OUT] [--verbose]\n"
+               "  --scenes N   generated scenes (default 200)\n"
+               "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
+               "  --model F    also evaluate the network's masks and lines (skipped if F is absent)\n"
+               "  --stride K   cloud pixel stride (default 1)\n"
+               "  --gt-lines   give the ground-truth nosing lines to the geometry in the mask run\n"
+               "  --json OUT   write the rows as JSON\n";
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--scenes") {
+      o.scenes = std::stoi(value());
+    } else if (arg == "--seed") {
+      o.seed = std::stoull(value());
+    } else if (arg == "--model") {
+      o.model = value();
+    } else if (arg == "--device") {
+      o.device = value();
+    } else if (arg == "--json") {
+      o.json = value();
+    } else if (arg == "--stride") {
+      o.stride = std::stoi(value());
+    } else if (arg == "--gt-lines") {
+      o.gt_lines = true;
+    } else if (arg == "--verbose") {
+      o.verbose = true;
+    } else if (arg == "--only") {
+      o.only = std::stoi(value());
+      o.verbose = true;
+    } else if (arg == "--help" || arg == "-h") {
+      usage();
+      std::exit(0);
+    } else {
+      throw std::invalid_argument("unknown argument " + arg);
+    }
+  }
+  if (o.scenes < 1) throw std::invalid_argument("--scenes must be at least 1");
+  if (o.stride < 1) throw std::invalid_argument("--stride must be at least 1");
+  return o;
+}
+
+// Ground truth of one frame that the errors are measured against.
+struct Truth {
+  int visible_steps = 0;
+  Eigen::Isometry3d stair_from_world = Eigen::Isometry3d::Identity();
+};
+
+// A step counts as visible when a piece of its nosing line is in the image and its surfaces
+// cover enough pixels with valid depth (what the geometry needs to place a step).
+Truth groundTruth(const synth::SyntheticFrame& frame, int min_pixels) {
+  Truth truth;
+  truth.stair_from_world = frame.geometry.world_from_stair.inverse();
+  const int steps = frame.geometry.shape.step_count;
+  std::vector<int> pixels(static_cast<std::size_t>(steps) + 1, 0);
+  for (int v = 0; v < frame.step_mask.rows; ++v) {
+    const auto* step = frame.step_mask.ptr<std::uint8_t>(v);
+    const auto* depth = frame.depth_mm.ptr<std::uint16_t>(v);
+    for (int u = 0; u < frame.step_mask.cols; ++u) {
+      if (step[u] > 0 && step[u] <= steps && depth[u] > 0) ++pixels[step[u]];
+    }
+  }
+  std::vector<bool> nosing_seen(static_cast<std::size_t>(steps) + 1, false);
+  for (const synth::GroundTruthLine& line : frame.lines) {
+    if (line.line.type == LineType::kConvex && line.step >= 1 && line.step <= steps) {
+      nosing_seen[static_cast<std::size_t>(line.step)] = true;
+    }
+  }
+  for (int k = 1; k <= steps; ++k) {
+    if (nosing_seen[static_cast<std::size_t>(k)] && pixels[static_cast<std::size_t>(k)] >= min_pixels) {
+      ++truth.visible_steps;
+    }
+  }
+  return truth;
+}
+
+eval::FrameResult compare(const synth::SyntheticFrame& frame, const Truth& truth,
+                          const StairEstimate& estimate, double geometry_ms) {
+  eval::FrameResult r;
+  const synth::StairShape& shape = frame.geometry.shape;
+  r.distance = frame.parameters.camera.distance;
+  r.gt_ascending = frame.geometry.direction == synth::StairDirection::kAscending;
+  r.gt_visible_steps = truth.visible_steps;
+  r.detected = estimate.detected;
+  r.steps = estimate.step_count;
+  r.geometry_ms = geometry_ms;
+  r.direction_right = estimate.direction == (r.gt_ascending ? StairDirection::kAscending
+                                                            : StairDirection::kDescending);
+  r.rise_error = std::abs(estimate.mean_rise - shape.rise);
+  r.run_error = std::abs(estimate.mean_run - shape.run);
+  r.width_error = std::abs(estimate.width - shape.width);
+  // Origin against the nearest true nosing (stair-frame x and z; the lateral centre depends on
+  // how much of the width is in view).
+  const Eigen::Vector3d origin = truth.stair_from_world * estimate.stair_pose.translation();
+  const synth::StairLayout layout(shape);
+  r.nosing_error = NAN;
+  for (int k = 1; k <= shape.step_count; ++k) {
+    const double e = std::hypot(origin.x() - layout.nosingX(k), origin.z() - layout.treadHeight(k));
+    if (!(e >= r.nosing_error)) r.nosing_error = e;
+  }
+  const Eigen::Vector3d climb = truth.stair_from_world.linear() * estimate.climbDirection();
+  r.yaw_error_deg = std::abs(std::atan2(climb.y(), climb.x())) * 180.0 / M_PI;
+  return r;
+}
+
+void printRows(const std::string& title, const std::vector<eval::FrameResult>& frames,
+               std::vector<eval::Row>& rows) {
+  rows.clear();
+  for (const eval::DistanceBin& bin : eval::reportBins()) {
+    rows.push_back(eval::makeRow(bin.label(), frames, bin.low, bin.high));
+  }
+  rows.push_back(eval::makeRow("0.5-3.0 m", frames, 0.5, 3.0));
+  rows.push_back(eval::makeRow("all", frames, 0.0, 1e9));
+  std::printf("\n%s\n", title.c_str());
+  // Detection rate: frames with at least two visible steps (one lone surface is no stair);
+  // count exact among those; errors and direction over the detected frames.
+  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %6s | %-6s %-6s | %5s\n",
+              "distance", "frames", ">=2vis", "detect", "rise mm", "run mm", "width mm",
+              "count", "dir", "nosing", "yaw", "ms");
+  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %6s | %-6s %-6s | %5s\n", "",
+              "", "steps", "%", "med / p95", "med / p95", "med / p95", "exact%", "right%",
+              "med mm", "med deg", "mean");
+  const auto percent = [](int a, int b) { return b > 0 ? 100.0 * a / b : NAN; };
+  for (const eval::Row& row : rows) {
+    std::printf(
+        "%-10s %6d %6d %5.1f%% | %5.1f / %5.1f | %5.1f / %5.1f | %5.1f / %5.1f | %5.1f%% | "
+        "%5.1f%% | %6.1f %6.2f | %5.2f\n",
+        row.label.c_str(), row.frames, row.multi_step, percent(row.detected_multi, row.multi_step),
+        1e3 * row.rise.median, 1e3 * row.rise.p95, 1e3 * row.run.median, 1e3 * row.run.p95,
+        1e3 * row.width.median, 1e3 * row.width.p95, percent(row.count_exact, row.multi_step),
+        percent(row.direction_right, row.detected), 1e3 * row.nosing.median, row.yaw.median,
+        row.mean_geometry_ms);
+  }
+}
+
+// Targets of issue 6 on the 0.5-3 m row.
+bool checkTargets(const eval::Row& row, bool network) {
+  const double rise_median = network ? 0.015 : 0.005;
+  const double rise_p95 = network ? INFINITY : 0.015;
+  bool pass = row.rise.median <= rise_median && row.run.median <= rise_median &&
+              row.rise.p95 <= rise_p95 && row.run.p95 <= rise_p95;
+  std::printf("targets 0.5-3 m: rise/run median <= %.0f mm%s", 1e3 * rise_median,
+              network ? "" : ", 95th <= 15 mm");
+  if (network) {
+    const double count = row.multi_step > 0 ? static_cast<double>(row.count_exact) / row.multi_step : 0;
+    const double direction =
+        row.detected > 0 ? static_cast<double>(row.direction_right) / row.detected : 0;
+    pass = pass && count >= 0.90 && direction >= 0.98;
+    std::printf(", step count exact >= 90 %%, direction >= 98 %%");
+  }
+  std::printf(": %s\n", pass ? "PASS" : "FAIL");
+  return pass;
+}
+
+void writeJson(std::ostream& out, const std::string& name, const std::vector<eval::Row>& rows,
+               bool last) {
+  const auto number = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.6g", v);
+    return std::string(text);
+  };
+  const auto summary = [&](const eval::Summary& s) {
+    return "{\"count\": " + std::to_string(s.count) + ", \"median\": " + number(s.median) +
+           ", \"p95\": " + number(s.p95) + "}";
+  };
+  out << "  \"" << name << "\": [\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const eval::Row& r = rows[i];
+    out << "    {\"distance\": \"" << r.label << "\", \"frames\": " << r.frames
+        << ", \"with_visible_steps\": " << r.with_steps << ", \"detected\": " << r.detected
+        << ", \"multi_step_frames\": " << r.multi_step
+        << ", \"detected_multi_step\": " << r.detected_multi
+        << ", \"step_count_exact\": " << r.count_exact
+        << ", \"direction_right\": " << r.direction_right << ", \"rise_error_m\": "
+        << summary(r.rise) << ", \"run_error_m\": " << summary(r.run)
+        << ", \"width_error_m\": " << summary(r.width) << ", \"nosing_error_m\": "
+        << summary(r.nosing) << ", \"yaw_error_deg\": " << summary(r.yaw)
+        << ", \"mean_geometry_ms\": " << number(r.mean_geometry_ms) << "}"
+        << (i + 1 < rows.size() ? "," : "") << "\n";
+  }
+  out << "  ]" << (last ? "" : ",") << "\n";
+}
+
+// Every step of one scene, estimated (in the stair frame of the ground truth) and true.
+void dumpScene(const synth::SyntheticFrame& frame, const Truth& truth, const StairEstimate& e,
+               const StairModelEstimator& estimator) {
+  const StairModelDebug& debug = estimator.debug();
+  const synth::StairShape& shape = frame.geometry.shape;
+  std::printf("truth: %d steps rise %.4f run %.4f width %.3f nosing %.3f %s, camera h %.2f pitch "
+              "%.1f yaw %.1f, visible %d\n",
+              shape.step_count, shape.rise, shape.run, shape.width, shape.nosing,
+              shape.side_walls ? "walls" : "open", frame.parameters.camera.height,
+              frame.parameters.camera.pitch_deg, frame.parameters.camera.yaw_deg,
+              truth.visible_steps);
+  // Pixels with depth per true step and class (what the geometry had to work with).
+  std::vector<int> tread_pixels(32, 0), riser_pixels(32, 0);
+  for (int v = 0; v < frame.step_mask.rows; ++v) {
+    for (int u = 0; u < frame.step_mask.cols; ++u) {
+      const int step = std::min(31, static_cast<int>(frame.step_mask.at<std::uint8_t>(v, u)));
+      if (step == 0 || frame.depth_mm.at<std::uint16_t>(v, u) == 0) continue;
+      const auto surface = frame.class_mask.at<std::uint8_t>(v, u);
+      if (surface == kTread) ++tread_pixels[static_cast<std::size_t>(step)];
+      if (surface == kRiser) ++riser_pixels[static_cast<std::size_t>(step)];
+    }
+  }
+  std::printf("true pixels (step: tread/riser):");
+  for (int k = 1; k < 32; ++k) {
+    if (tread_pixels[static_cast<std::size_t>(k)] + riser_pixels[static_cast<std::size_t>(k)] > 0) {
+      std::printf(" %d:%d/%d", k, tread_pixels[static_cast<std::size_t>(k)],
+                  riser_pixels[static_cast<std::size_t>(k)]);
+    }
+  }
+  std::printf("\n");
+  std::printf("fragments: %zu treads, %zu risers, %.2f + %.2f ms\n", debug.treads.size(),
+              debug.risers.size(), debug.segment_ms, debug.model_ms);
+  for (const auto* list : {&debug.treads, &debug.risers}) {
+    for (const SurfaceFragment& f : *list) {
+      const Eigen::Vector3d c = truth.stair_from_world * f.fit.centroid;
+      std::printf("  %s %6d pts inliers %5.1f%% rms %.4f centroid(stair) %.3f %.3f %.3f steps",
+                  f.surface == kTread ? "tread" : "riser", f.count, 100.0 * f.inlierRatio(),
+                  f.fit.residual_rms, c.x(), c.y(), c.z());
+      // Which true steps the fragment's pixels belong to.
+      std::vector<int> histogram(32, 0);
+      const int* indices = estimator.segmenter(f.surface).indicesOf(f);
+      const SurfacePoints& points = estimator.points(f.surface);
+      for (int i = 0; i < f.count; ++i) {
+        const cv::Point& p = points.pixels[static_cast<std::size_t>(indices[i])];
+        ++histogram[std::min(31, static_cast<int>(frame.step_mask.at<std::uint8_t>(p)))];
+      }
+      for (int k = 0; k < 32; ++k) {
+        if (histogram[k] > 0) std::printf(" %d:%d", k, histogram[k]);
+      }
+      int v_min = 100000, v_max = -1;
+      double z_min = 1e9, z_max = -1e9, rz_min = 1e9, rz_max = -1e9;
+      const Plane plane = f.fit.plane;
+      const Eigen::Vector3d centre = frame.world_from_camera.translation();
+      for (int i = 0; i < f.count; ++i) {
+        const auto index = static_cast<std::size_t>(indices[i]);
+        const cv::Point& p = points.pixels[index];
+        v_min = std::min(v_min, p.y);
+        v_max = std::max(v_max, p.y);
+        const double z = (truth.stair_from_world * points.points[index].cast<double>()).z();
+        z_min = std::min(z_min, z);
+        z_max = std::max(z_max, z);
+        const Eigen::Vector3d ray = points.ray(index).cast<double>();
+        const double t = plane.rayParameter(centre, ray);
+        const double rz = (truth.stair_from_world * (centre + t * ray)).z();
+        rz_min = std::min(rz_min, rz);
+        rz_max = std::max(rz_max, rz);
+      }
+      const Eigen::Vector3d n = truth.stair_from_world.linear() * plane.normal;
+      std::printf(" | v %d..%d z %.3f..%.3f reproj %.3f..%.3f n %.3f %.3f %.3f sd %.4f\n", v_min,
+                  v_max, z_min, z_max, rz_min, rz_max, n.x(), n.y(), n.z(), f.fit.normal_stddev);
+    }
+  }
+  // Measured surfaces, in the estimate's stair axes (origin: the world's).
+  for (const SurfaceSummary& s : debug.surfaces) {
+    std::printf("  %s %6d pos %.4f low %.4f%s high %.4f%s right %.3f%s left %.3f%s\n",
+                s.surface == kTread ? "TREAD" : "RISER", s.points, s.position, s.low,
+                s.low_at_border ? "*" : "", s.high, s.high_at_border ? "*" : "", s.right,
+                s.right_at_border ? "*" : "", s.left, s.left_at_border ? "*" : "");
+  }
+  cv::imwrite("/tmp/stair_eval_classes.png", frame.class_mask * 100);
+  cv::imwrite("/tmp/stair_eval_steps.png", frame.step_mask * 20);
+  cv::imwrite("/tmp/stair_eval_image.png", frame.bgr);
+  if (std::getenv("GEOM_DEBUG")) {
+    cv::Mat valid = (frame.depth_mm > 0) & (frame.class_mask == kRiser);
+    cv::imwrite("/tmp/geom_base/riser_valid.png", valid);
+  }
+  for (const StairStepEstimate& s : e.steps) {
+    const Eigen::Vector3d a = truth.stair_from_world * s.nosing_start;
+    const Eigen::Vector3d b = truth.stair_from_world * s.nosing_end;
+    std::printf("  step %d rise %.4f run %.4f width %.4f | nosing x %.4f z %.4f y %.3f..%.3f | "
+                "tread %d riser %d line %d\n",
+                s.index, s.rise, s.run, s.width, 0.5 * (a.x() + b.x()), 0.5 * (a.z() + b.z()),
+                a.y(), b.y(), s.tread_point_count, s.riser_point_count, s.nosing_from_line);
+  }
+}
+
+bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+int run(const Options& options) {
+  const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
+  synth::FrameGenerator generator;
+  synth::SyntheticFrame frame;
+  CloudParams cloud_params;
+  cloud_params.stride = options.stride;
+  cloud_params.with_color = false;
+  const SurfaceCloudBuilder cloud_builder(cloud_params);
+  StairModelEstimator estimator;
+  const int min_pixels = estimator.params().min_surface_pixels;
+
+  std::unique_ptr<Pipeline> pipeline;
+  if (!options.model.empty()) {
+    if (fileExists(options.model)) {
+      PipelineConfig config;
+      config.model.path = options.model;
+      config.model.device = options.device;
+      config.post.cloud = cloud_params;
+      pipeline = std::make_unique<Pipeline>(config);
+    } else {
+      std::printf("model %s not found: skipping the network evaluation\n", options.model.c_str());
+    }
+  }
+
+  std::vector<eval::FrameResult> gt_results, net_results;
+  SurfaceClouds clouds;
+  StairEstimate estimate;
+  std::vector<StairLine> lines;
+  Detection detection;
+  for (int i = 0; i < options.scenes; ++i) {
+    if (options.only >= 0 && i != options.only) continue;
+    const std::uint64_t seed = synth::deriveSeed(options.seed, static_cast<std::uint64_t>(i));
+    generator.generate(seed, intrinsics, frame);
+    const Truth truth = groundTruth(frame, min_pixels);
+
+    StairObservation observation;
+    observation.intrinsics = intrinsics;
+    observation.target_from_camera = frame.world_from_camera;
+    observation.gravity = -Eigen::Vector3d::UnitZ();
+    observation.gravity_aligned = true;
+
+    // (a) Ground-truth masks, noisy depth.
+    cloud_builder.build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR,
+                        clouds);
+    lines.clear();
+    for (const synth::GroundTruthLine& gt : frame.lines) {
+      StairLine line;
+      line.type = gt.line.type;
+      line.start = gt.line.start;
+      line.end = gt.line.end;
+      line.confidence = 1.0f;
+      lines.push_back(line);
+    }
+    observation.clouds = &clouds;
+    observation.lines = options.gt_lines ? &lines : nullptr;
+    Stopwatch watch;
+    estimator.estimate(observation, estimate);
+    eval::FrameResult result = compare(frame, truth, estimate, watch.lap());
+    result.seed = seed;
+    gt_results.push_back(result);
+    if (options.verbose) {
+      std::printf(
+          "scene %3d seed %llu %s d %.2f vis %d -> det %d steps %d dir %s rise %.1f run %.1f "
+          "width %.1f mm nosing %.1f mm yaw %.2f\n",
+          i, static_cast<unsigned long long>(seed), result.gt_ascending ? "asc " : "desc",
+          result.distance, result.gt_visible_steps, result.detected, result.steps,
+          stairDirectionName(estimate.direction), 1e3 * result.rise_error, 1e3 * result.run_error,
+          1e3 * result.width_error, 1e3 * result.nosing_error, result.yaw_error_deg);
+    }
+    if (options.only >= 0) dumpScene(frame, truth, estimate, estimator);
+
+    // (b) The network.
+    if (pipeline) {
+      FrameInput input;
+      input.image = frame.bgr;
+      input.order = ColorOrder::kBGR;
+      input.depth = frame.depth_mm;
+      input.depth_intrinsics = intrinsics;
+      pipeline->process(input, detection);
+      observation.clouds = &detection.clouds;
+      observation.lines = &detection.lines;
+      observation.line_image_size = frame.bgr.size();
+      Stopwatch net_watch;
+      estimator.estimate(observation, estimate);
+      eval::FrameResult net = compare(frame, truth, estimate, net_watch.lap());
+      net.seed = seed;
+      net_results.push_back(net);
+    }
+  }
+
+  std::printf("stairnet_stair_eval: %d scenes, seed %llu, stride %d\n", options.scenes,
+              options.seed, options.stride);
+  std::vector<eval::Row> gt_rows, net_rows;
+  printRows("(a) ground-truth masks + noisy depth" +
+                std::string(options.gt_lines ? " + ground-truth lines" : ""),
+            gt_results, gt_rows);
+  bool pass = checkTargets(gt_rows[eval::reportBins().size()], false);
+  if (pipeline) {
+    printRows("(b) network masks and lines (" + options.model + ")", net_results, net_rows);
+    pass = checkTargets(net_rows[eval::reportBins().size()], true) && pass;
+  }
+  if (!options.json.empty()) {
+    std::ofstream out(options.json);
+    if (!out) throw std::runtime_error("cannot write " + options.json);
+    out << "{\n  \"scenes\": " << options.scenes << ",\n  \"seed\": " << options.seed
+        << ",\n  \"stride\": " << options.stride << ",\n";
+    writeJson(out, "ground_truth_masks", gt_rows, !pipeline);
+    if (pipeline) writeJson(out, "network", net_rows, true);
+    out << "}\n";
+  }
+  return pass ? 0 : 2;
+}
+
+}  // namespace
+}  // namespace stairnet
+
+int main(int argc, char** argv) {
+  try {
+    return stairnet::run(stairnet::parse(argc, argv));
+  } catch (const std::exception& error) {
+    std::cerr << "stairnet_stair_eval: " << error.what() << "\n";
+    stairnet::usage();
+    return 1;
+  }
+}

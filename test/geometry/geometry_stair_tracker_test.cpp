@@ -1,0 +1,237 @@
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "stairnet/geometry/stair_tracker.hpp"
+
+namespace stairnet {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(ScalarKalman, FusesByInverseVariance) {
+  ScalarKalman filter;
+  filter.update(2.0, 4.0);  // first measurement initialises
+  EXPECT_DOUBLE_EQ(filter.mean, 2.0);
+  EXPECT_DOUBLE_EQ(filter.variance, 4.0);
+  filter.update(5.0, 2.0);  // (2/4 + 5/2) / (1/4 + 1/2) = 4, variance 1 / 0.75
+  EXPECT_NEAR(filter.mean, 4.0, 1e-12);
+  EXPECT_NEAR(filter.variance, 4.0 / 3.0, 1e-12);
+  filter.predict(0.5, 2.0);
+  EXPECT_NEAR(filter.variance, 4.0 / 3.0 + 1.0, 1e-12);
+  EXPECT_NEAR(filter.normalisedInnovation(4.0 + 3.0, 2.0 / 3.0), 3.0 / std::sqrt(3.0), 1e-12);
+}
+
+TEST(PlanarKalman, UpdatesOnlyAlongTheMeasuredDirection) {
+  PlanarKalman filter;
+  filter.reset(Eigen::Vector2d(1.0, 1.0), 1.0);
+  filter.updateAlong(Eigen::Vector2d::UnitX(), 3.0, 1.0);
+  EXPECT_NEAR(filter.mean.x(), 2.0, 1e-12);
+  EXPECT_NEAR(filter.mean.y(), 1.0, 1e-12);
+  EXPECT_NEAR(filter.covariance(0, 0), 0.5, 1e-12);
+  EXPECT_NEAR(filter.covariance(1, 1), 1.0, 1e-12);
+  EXPECT_NEAR(filter.covariance(0, 1), 0.0, 1e-12);
+}
+
+// A stair in the fixed frame: lattice step k's nosing centre at origin + k (run, rise) along
+// the climbing direction `yaw`.
+struct WorldStair {
+  Eigen::Vector3d origin = Eigen::Vector3d(3.0, 1.0, 0.0);
+  double yaw = 0.4;
+  double rise = 0.17;
+  double run = 0.28;
+  double width = 1.1;
+  int steps = 6;  // lattice 0 .. steps - 1
+
+  Eigen::Vector3d climb() const { return {std::cos(yaw), std::sin(yaw), 0.0}; }
+  Eigen::Vector3d lateral() const { return Eigen::Vector3d::UnitZ().cross(climb()); }
+  Eigen::Vector3d nosing(int k) const {
+    return origin + k * run * climb() + k * rise * Eigen::Vector3d::UnitZ();
+  }
+};
+
+// A per-frame estimate of steps first..last (walking order ascending), with Gaussian noise of
+// `sigma` on every nosing coordinate, rise, run and width, and the climbing direction turned by
+// yaw noise.
+StairEstimate observe(const WorldStair& stair, int first, int last, double sigma,
+                      std::mt19937& rng, bool width_seen = true) {
+  std::normal_distribution<double> noise(0.0, sigma);
+  StairEstimate e;
+  e.detected = true;
+  e.gravity_aligned = true;
+  e.confidence = 0.8;
+  e.direction = StairDirection::kAscending;
+  const double yaw = stair.yaw + noise(rng) * 0.1;
+  const Eigen::Vector3d climb(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d lateral = Eigen::Vector3d::UnitZ().cross(climb);
+  for (int k = first; k <= last; ++k) {
+    StairStepEstimate step;
+    step.index = k - first;
+    const Eigen::Vector3d centre =
+        stair.nosing(k) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    step.rise = stair.rise + noise(rng);
+    step.run = k < last ? stair.run + noise(rng) : kNotEstimated;
+    step.width = width_seen ? stair.width + noise(rng) : kNotEstimated;
+    step.rise_stddev = step.run_stddev = step.width_stddev = sigma;
+    const double half = 0.5 * (width_seen ? step.width : 0.6);
+    step.nosing_start = centre - half * lateral;
+    step.nosing_end = centre + half * lateral;
+    step.height = centre.z() - stair.nosing(first).z();
+    e.steps.push_back(step);
+  }
+  e.step_count = static_cast<int>(e.steps.size());
+  e.mean_rise = stair.rise + noise(rng) / std::sqrt(e.step_count);
+  e.mean_run = stair.run + noise(rng) / std::sqrt(e.step_count);
+  e.width = width_seen ? stair.width + noise(rng) : kNotEstimated;
+  e.mean_rise_stddev = e.mean_run_stddev = sigma / std::sqrt(e.step_count);
+  e.width_stddev = sigma;
+  e.stair_pose.linear().col(0) = climb;
+  e.stair_pose.linear().col(1) = lateral;
+  e.stair_pose.linear().col(2) = Eigen::Vector3d::UnitZ();
+  e.stair_pose.translation() = e.steps.front().nosingCentre();
+  return e;
+}
+
+double standardDeviation(const std::vector<double>& values) {
+  double mean = 0.0;
+  for (double v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  double sum = 0.0;
+  for (double v : values) sum += (v - mean) * (v - mean);
+  return std::sqrt(sum / static_cast<double>(values.size() - 1));
+}
+
+TEST(StairTracker, SteadierThanItsInputWithAStableIdWhileTheVisibleStepsShift) {
+  const WorldStair stair;
+  std::mt19937 rng(42);
+  StairTracker tracker;
+  const Eigen::Vector3d robot(0.0, 0.0, 0.4);
+  std::vector<double> raw_rise, tracked_rise, raw_origin, tracked_origin_error;
+  std::uint32_t id = 0;
+  StairEstimate tracked;
+  for (int frame = 0; frame < 60; ++frame) {
+    // The robot walks closer: the lowest visible step moves up the flight every 15 frames.
+    const int first = frame / 15;
+    const StairEstimate detection = observe(stair, first, first + 2, 0.008, rng);
+    const std::uint32_t associated = tracker.update(detection, 0.1 * frame, robot);
+    ASSERT_NE(associated, 0u) << "frame " << frame;
+    if (frame == 0) id = associated;
+    EXPECT_EQ(associated, id) << "frame " << frame;
+    const bool reported = tracker.tracked(tracked, robot);
+    EXPECT_EQ(reported, frame + 1 >= tracker.params().min_hits);
+    if (!reported || frame < 10) continue;
+    EXPECT_EQ(tracked.stair_id, id);
+    raw_rise.push_back(detection.mean_rise);
+    tracked_rise.push_back(tracked.mean_rise);
+    // Step 0 of the track is the lowest step ever seen (lattice 0).
+    tracked_origin_error.push_back(
+        (tracked.stair_pose.translation() - stair.nosing(0)).norm());
+  }
+  EXPECT_EQ(tracker.trackCount(), 1u);
+  // Steadier out than in, and close to the truth.
+  EXPECT_LT(standardDeviation(tracked_rise), 0.35 * standardDeviation(raw_rise));
+  EXPECT_NEAR(tracked.mean_rise, stair.rise, 0.004);
+  EXPECT_NEAR(tracked.mean_run, stair.run, 0.004);
+  EXPECT_NEAR(tracked.width, stair.width, 0.01);
+  for (double error : tracked_origin_error) EXPECT_LT(error, 0.02);
+  // Every step seen (lattice 0 .. 5) is in the tracked model, in walking (climbing) order.
+  ASSERT_EQ(tracked.step_count, 6);
+  for (int k = 0; k < 6; ++k) {
+    const StairStepEstimate& step = tracked.steps[static_cast<std::size_t>(k)];
+    EXPECT_NEAR((step.nosingCentre() - stair.nosing(k)).norm(), 0.0, 0.03) << "step " << k;
+    EXPECT_NEAR(step.rise, stair.rise, 0.01) << "step " << k;
+  }
+  EXPECT_NEAR(tracked.climbDirection().dot(stair.climb()), 1.0, 1e-3);
+  EXPECT_NEAR(tracked.distance_to_first_step, stair.climb().dot(stair.nosing(0) - robot), 0.02);
+}
+
+TEST(StairTracker, ForgetsAfterTheTimeoutAndStartsANewId) {
+  const WorldStair stair;
+  std::mt19937 rng(3);
+  StairTrackerParams params;
+  params.timeout_s = 1.0;
+  StairTracker tracker(params);
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  StairEstimate tracked;
+  std::uint32_t id = 0;
+  for (int frame = 0; frame < 5; ++frame) {
+    id = tracker.update(observe(stair, 1, 3, 0.005, rng), 0.1 * frame, robot);
+  }
+  ASSERT_TRUE(tracker.tracked(tracked, robot));
+  // Frames without a detection keep the track until the timeout.
+  const StairEstimate nothing;
+  tracker.update(nothing, 0.4 + 0.9, robot);
+  EXPECT_TRUE(tracker.tracked(tracked, robot));
+  EXPECT_EQ(tracked.stair_id, id);
+  tracker.update(nothing, 0.4 + 1.1, robot);
+  EXPECT_FALSE(tracker.tracked(tracked, robot));
+  EXPECT_FALSE(tracked.detected);
+  EXPECT_EQ(tracker.trackCount(), 0u);
+  const std::uint32_t next = tracker.update(observe(stair, 1, 3, 0.005, rng), 2.0, robot);
+  EXPECT_NE(next, 0u);
+  EXPECT_NE(next, id);
+}
+
+TEST(StairTracker, AnotherStairGetsAnotherTrack) {
+  const WorldStair first;
+  WorldStair second = first;
+  second.origin += 4.0 * first.lateral();  // beside the first
+  WorldStair turned = first;
+  turned.yaw += kPi / 2.0;  // same place, climbing another way
+  std::mt19937 rng(9);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  const std::uint32_t a = tracker.update(observe(first, 0, 2, 0.005, rng), 0.0, robot);
+  const std::uint32_t b = tracker.update(observe(second, 0, 2, 0.005, rng), 0.1, robot);
+  const std::uint32_t c = tracker.update(observe(turned, 0, 2, 0.005, rng), 0.2, robot);
+  const std::uint32_t a_again = tracker.update(observe(first, 2, 4, 0.005, rng), 0.3, robot);
+  EXPECT_NE(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(b, c);
+  EXPECT_EQ(a_again, a);
+  EXPECT_EQ(tracker.trackCount(), 3u);
+}
+
+TEST(StairTracker, DropsAnOutlierFrame) {
+  const WorldStair stair;
+  std::mt19937 rng(5);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  for (int frame = 0; frame < 10; ++frame) {
+    tracker.update(observe(stair, 0, 3, 0.004, rng), 0.1 * frame, robot);
+  }
+  StairEstimate before;
+  ASSERT_TRUE(tracker.tracked(before, robot));
+  StairEstimate wrong = observe(stair, 0, 3, 0.004, rng);
+  wrong.mean_rise += 0.08;  // a mis-segmented frame
+  for (StairStepEstimate& step : wrong.steps) step.rise += 0.08;
+  tracker.update(wrong, 1.0, robot);
+  StairEstimate after;
+  ASSERT_TRUE(tracker.tracked(after, robot));
+  EXPECT_EQ(after.stair_id, before.stair_id);
+  EXPECT_NEAR(after.mean_rise, before.mean_rise, 1e-9);
+  EXPECT_NEAR(after.steps[1].rise, before.steps[1].rise, 1e-9);
+}
+
+TEST(StairTracker, DescendingWalkingOrderStartsAtTheTop) {
+  const WorldStair stair;
+  std::mt19937 rng(11);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = stair.nosing(6) + 1.0 * stair.climb();
+  for (int frame = 0; frame < 4; ++frame) {
+    StairEstimate e = observe(stair, 2, 5, 0.004, rng);
+    e.direction = StairDirection::kDescending;
+    tracker.update(e, 0.1 * frame, robot);
+  }
+  StairEstimate tracked;
+  ASSERT_TRUE(tracker.tracked(tracked, robot));
+  EXPECT_EQ(tracked.direction, StairDirection::kDescending);
+  EXPECT_NEAR((tracked.stair_pose.translation() - stair.nosing(5)).norm(), 0.0, 0.02);
+  EXPECT_NEAR(tracked.distance_to_first_step, 1.0 + stair.run, 0.02);
+  EXPECT_NEAR(tracked.steps.back().nosingCentre().z(), stair.nosing(2).z(), 0.02);
+}
+
+}  // namespace
+}  // namespace stairnet

@@ -1,0 +1,66 @@
+#include "stairnet_ros/node_statistics.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace stairnet_ros {
+namespace {
+
+using Clock = NodeStatistics::Clock;
+
+TEST(NodeStatistics, CountsAndRatesBetweenSnapshots) {
+  NodeStatistics statistics(std::chrono::seconds(3), 10);
+  const Clock::time_point start = Clock::now();
+  statistics.snapshot(start);
+  for (int i = 0; i < 6; ++i) statistics.frameReceived();
+  statistics.frameDropped();
+  statistics.frameRejected("bad");
+  for (int i = 0; i < 4; ++i) statistics.frameProcessed(10.0 * (i + 1), 2.0, i % 2 == 0);
+  const NodeStatistics::Snapshot s = statistics.snapshot(start + std::chrono::seconds(2));
+  EXPECT_EQ(s.frames_in, 6u);
+  EXPECT_EQ(s.frames_dropped, 1u);
+  EXPECT_EQ(s.frames_rejected, 1u);
+  EXPECT_EQ(s.frames_processed, 4u);
+  EXPECT_EQ(s.frames_with_stairs, 2u);
+  EXPECT_DOUBLE_EQ(s.input_rate, 3.0);
+  EXPECT_DOUBLE_EQ(s.processed_rate, 2.0);
+  // Latencies 10, 20, 30, 40: the upper median.
+  EXPECT_DOUBLE_EQ(s.median_latency_ms, 30.0);
+  EXPECT_DOUBLE_EQ(s.median_processing_ms, 2.0);
+
+  // Nothing new in the next 2 s: rates drop to zero, totals stay.
+  const NodeStatistics::Snapshot later = statistics.snapshot(start + std::chrono::seconds(4));
+  EXPECT_DOUBLE_EQ(later.input_rate, 0.0);
+  EXPECT_EQ(later.frames_in, 6u);
+}
+
+TEST(NodeStatistics, LatencyMedianCoversTheRecentWindowOnly) {
+  NodeStatistics statistics(std::chrono::seconds(3), 3);
+  EXPECT_TRUE(std::isnan(statistics.snapshot().median_latency_ms));
+  for (double latency : {1000.0, 1000.0, 1000.0, 5.0, 6.0, 7.0}) {
+    statistics.frameProcessed(latency, 1.0, false);
+  }
+  EXPECT_DOUBLE_EQ(statistics.snapshot().median_latency_ms, 6.0);
+}
+
+TEST(NodeStatistics, ProblemsAreHeldThenExpire) {
+  NodeStatistics statistics(std::chrono::milliseconds(500), 10);
+  statistics.frameRejected("rgb/image: encoding '16UC1' is not supported");
+  statistics.problem(NodeStatistics::Problem::kDepth, "depth/image: no valid depth");
+  const Clock::time_point now = Clock::now();
+  NodeStatistics::Snapshot s = statistics.snapshot(now);
+  EXPECT_EQ(s.problems[static_cast<int>(NodeStatistics::Problem::kInput)],
+            "rgb/image: encoding '16UC1' is not supported");
+  EXPECT_EQ(s.problems[static_cast<int>(NodeStatistics::Problem::kDepth)],
+            "depth/image: no valid depth");
+  EXPECT_TRUE(s.problems[static_cast<int>(NodeStatistics::Problem::kProcessing)].empty());
+  EXPECT_EQ(s.problem_counts[static_cast<int>(NodeStatistics::Problem::kInput)], 1u);
+
+  s = statistics.snapshot(now + std::chrono::seconds(1));
+  EXPECT_TRUE(s.problems[static_cast<int>(NodeStatistics::Problem::kInput)].empty());
+  EXPECT_EQ(s.problem_counts[static_cast<int>(NodeStatistics::Problem::kInput)], 1u);
+}
+
+}  // namespace
+}  // namespace stairnet_ros

@@ -1,0 +1,160 @@
+#include "stairnet_ros/stair_geometry_stage.hpp"
+
+#include <cmath>
+#include <memory>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <boost/make_shared.hpp>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include "geometry_test_stairs.hpp"
+
+namespace stairnet_ros {
+namespace {
+
+// A ray-cast stair seen by a camera 1.5 m in front of it; the stair frame is base_link.
+struct Scene {
+  stairnet::test::TestStair stair;
+  Eigen::Isometry3d base_from_camera;
+  stairnet::PinholeIntrinsics intrinsics = stairnet::test::testIntrinsics();
+  stairnet::Detection detection;
+
+  Scene() {
+    base_from_camera = stairnet::test::cameraLookingAt(Eigen::Vector3d(-1.5, 0.0, 0.83),
+                                                       Eigen::Vector3d(0.6, 0.0, 0.0));
+    stairnet::test::RenderedStair rendered;
+    stairnet::test::renderTestStair(stair, base_from_camera, intrinsics, rendered);
+    stairnet::test::buildTestClouds(rendered, intrinsics, 1, detection.clouds);
+  }
+};
+
+std_msgs::Header cameraHeader(double stamp) {
+  std_msgs::Header header;
+  header.stamp = ros::Time(stamp);
+  header.frame_id = "camera_color_optical_frame";
+  return header;
+}
+
+geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& parent_from_child,
+                                          const std::string& parent, const std::string& child) {
+  geometry_msgs::TransformStamped t = tf2::eigenToTransform(parent_from_child);
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  return t;
+}
+
+class StairGeometryStageTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ros::Time::init(); }
+};
+
+TEST_F(StairGeometryStageTest, TargetFrameFromTfAndTrackedInOdom) {
+  const Scene scene;
+  auto tf = std::make_shared<tf2_ros::Buffer>();
+  const Eigen::Isometry3d odom_from_base =
+      Eigen::Translation3d(1.0, 2.0, 0.0) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ());
+  tf->setTransform(transform(scene.base_from_camera, "base_link", "camera_color_optical_frame"),
+                   "test", true);
+  tf->setTransform(transform(odom_from_base, "odom", "base_link"), "test", true);
+  StairGeometryStage stage(StairGeometryParams(), tf);
+
+  StairModel tracked;
+  visualization_msgs::MarkerArray markers;
+  for (int frame = 0; frame < 3; ++frame) {
+    StairModel model;
+    markers.markers.clear();
+    const std_msgs::Header header = cameraHeader(100.0 + 0.1 * frame);
+    ASSERT_TRUE(stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), header,
+                              model, &markers, &tracked));
+    EXPECT_EQ(model.header.frame_id, "base_link");
+    EXPECT_EQ(model.header.stamp, header.stamp);
+    EXPECT_TRUE(model.gravity_aligned);
+    ASSERT_TRUE(model.detected);
+    EXPECT_EQ(model.step_count, static_cast<std::uint32_t>(scene.stair.steps));
+    ASSERT_EQ(model.steps.size(), model.step_count);
+    EXPECT_NEAR(model.mean_rise, scene.stair.rise, 0.003);
+    EXPECT_NEAR(model.mean_run, scene.stair.run, 0.003);
+    EXPECT_EQ(model.direction, StairModel::DIRECTION_ASCENDING);
+    // Origin at the first nosing (base_link = stair frame here), tread planes z = height.
+    EXPECT_NEAR(model.stair_pose.position.x, 0.0, 0.005);
+    EXPECT_NEAR(model.steps[1].tread_plane[2], 1.0, 1e-6);
+    EXPECT_NEAR(model.steps[1].tread_plane[3], -scene.stair.rise, 0.003);
+    EXPECT_EQ(tracked.header.frame_id, "odom");
+    EXPECT_EQ(tracked.header.stamp, header.stamp);
+  }
+  // Tracked after min_hits frames, in odom.
+  ASSERT_TRUE(tracked.detected);
+  EXPECT_NE(tracked.stair_id, 0u);
+  EXPECT_NEAR(tracked.mean_rise, scene.stair.rise, 0.003);
+  const Eigen::Vector3d first_nosing = odom_from_base * Eigen::Vector3d::Zero();
+  EXPECT_NEAR(tracked.stair_pose.position.x, first_nosing.x(), 0.01);
+  EXPECT_NEAR(tracked.stair_pose.position.y, first_nosing.y(), 0.01);
+  std::set<int> ids;
+  for (const auto& marker : markers.markers) {
+    EXPECT_EQ(marker.ns, "stair_geometry");
+    EXPECT_EQ(marker.action, visualization_msgs::Marker::ADD);
+    ids.insert(marker.id);
+  }
+  EXPECT_EQ(ids, (std::set<int>{0, 1, 2, 10, 11, 12}));
+  diagnostic_updater::DiagnosticStatusWrapper status;
+  stage.diagnose(status);
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::OK) << status.message;
+}
+
+TEST_F(StairGeometryStageTest, GravityFromTheImuWithoutTf) {
+  const Scene scene;
+  StairGeometryStage stage(StairGeometryParams(), nullptr);
+  // A resting accelerometer reads "up" (against gravity), here in the optical frame.
+  auto imu = boost::make_shared<sensor_msgs::Imu>();
+  imu->header = cameraHeader(100.0);
+  const Eigen::Vector3d up_in_camera =
+      scene.base_from_camera.linear().transpose() * Eigen::Vector3d(0.0, 0.0, 9.81);
+  imu->linear_acceleration.x = up_in_camera.x();
+  imu->linear_acceleration.y = up_in_camera.y();
+  imu->linear_acceleration.z = up_in_camera.z();
+  stage.imuCallback(imu);
+  StairModel model;
+  stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), cameraHeader(100.05),
+                model, nullptr, nullptr);
+  EXPECT_EQ(model.header.frame_id, "camera_color_optical_frame");
+  EXPECT_TRUE(model.gravity_aligned);
+  ASSERT_TRUE(model.detected);
+  EXPECT_NEAR(model.mean_rise, scene.stair.rise, 0.003);
+  // The stair frame's z is up, expressed in the camera frame.
+  const Eigen::Quaterniond q(model.stair_pose.orientation.w, model.stair_pose.orientation.x,
+                             model.stair_pose.orientation.y, model.stair_pose.orientation.z);
+  EXPECT_GT((q * Eigen::Vector3d::UnitZ()).dot(up_in_camera.normalized()), std::cos(0.01));
+}
+
+TEST_F(StairGeometryStageTest, CameraFrameWithAWarningWithoutGravity) {
+  const Scene scene;
+  StairGeometryStage stage(StairGeometryParams(), nullptr);
+  StairModel model;
+  stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), cameraHeader(100.0),
+                model, nullptr, nullptr);
+  EXPECT_EQ(model.header.frame_id, "camera_color_optical_frame");
+  EXPECT_FALSE(model.gravity_aligned);
+  diagnostic_updater::DiagnosticStatusWrapper status;
+  stage.diagnose(status);
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_NE(status.message.find("no gravity"), std::string::npos) << status.message;
+}
+
+TEST_F(StairGeometryStageTest, NoStairDeletesTheMarkers) {
+  stairnet::StairEstimate nothing;
+  visualization_msgs::MarkerArray markers;
+  appendGeometryMarkers(nothing, cameraHeader(1.0), 0, false, markers);
+  ASSERT_EQ(markers.markers.size(), 3u);
+  for (const auto& marker : markers.markers) {
+    EXPECT_EQ(marker.action, visualization_msgs::Marker::DELETE);
+  }
+  StairModel model;
+  fillGeometryFields(nothing, model);
+  EXPECT_TRUE(std::isnan(model.mean_rise));
+  EXPECT_EQ(model.step_count, 0u);
+  EXPECT_TRUE(model.steps.empty());
+}
+
+}  // namespace
+}  // namespace stairnet_ros
