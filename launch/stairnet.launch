@@ -17,6 +17,7 @@
   <arg name="rgb_info" default="/$(arg camera)/color/camera_info"/>
   <arg name="depth_image" default="/$(arg camera)/aligned_depth_to_color/image_raw"/>
   <arg name="depth_info" default="/$(arg camera)/aligned_depth_to_color/camera_info"/>
+  <arg name="imu" default="/$(arg camera)/imu" doc="sensor_msgs/Imu: gravity for the stair model when tf has none"/>
   <arg name="image_transport" default="raw" doc="raw, compressed, ..."/>
   <arg name="depth_image_transport" default="raw" doc="raw, compressedDepth"/>
   <arg name="output" default="screen"/>
@@ -42,5 +43,6 @@
     <remap from="rgb/camera_info" to="$(arg rgb_info)"/>
     <remap from="depth/image" to="$(arg depth_image)"/>
     <remap from="depth/camera_info" to="$(arg depth_info)"/>
+    <remap from="imu" to="$(arg imu)"/>
   </node>
 </launch>

@@ -79,7 +79,9 @@ from training.export import metadata, to_onnx
 from training.model import StairNetV3
 torch.manual_seed(0)
 to_onnx(StairNetV3(0.25, 256).eval(), 256, '$node_model', metadata(0.25, 256, 'random weights'))"
-    missing+=(--missing "node_model=no demo model at $demo_model, so a randomly initialized model of its architecture (width 0.25, input 256): the forward pass costs the same, its detections are meaningless")
+    note="no demo model at $demo_model, so a randomly initialized model of its architecture"
+    note+=" (width 0.25, input 256): the forward pass costs the same, its detections are noise"
+    missing+=(--missing "node_model=$note")
   fi
   if [ -z "$bag" ]; then
     # No demo bag yet (make demo writes build/demo/): pack a generated sequence like it.
@@ -96,7 +98,8 @@ to_onnx(StairNetV3(0.25, 256).eval(), 256, '$node_model', metadata(0.25, 256, 'r
   if ! (set +u && source "$ws/devel/setup.bash" &&
         /usr/bin/python3 scripts/bench_node_latency.py --bag "$bag" --model "$node_model" \
           --loops 2 --json build/bench_node.json); then
-    missing+=(--missing "node=scripts/bench_node_latency.py failed (see build/bench_node_launch.log)")
+    missing+=(--missing
+      "node=scripts/bench_node_latency.py failed (see build/bench_node_launch.log)")
   fi
 fi
 

@@ -73,7 +73,7 @@ roslaunch -p "$port" stairnet_ros replay.launch bag:="$bag" rate:="$rate" paused
 pids+=($!)
 
 if ! /usr/bin/python3 "$root/scripts/demo_summary.py" --out "$out_dir" --display "$DISPLAY" \
-     --bag "$bag"; then
+     --bag "$bag" --sequence "$demo_dir/sequence"; then
   echo "demo: FAILED; the launch log is $demo_dir/roslaunch.log" >&2
   tail -n 30 "$demo_dir/roslaunch.log" >&2
   exit 1

@@ -4,12 +4,15 @@ subscribes to its outputs, resumes the bag, takes an RViz screenshot during play
 the bag prints a summary and writes annotated frames into the output folder.
 
     scripts/demo_summary.py --out demo_output --bag build/demo/stairs.bag [--display :99]
+                            [--sequence build/demo/sequence]
 
 Run by scripts/demo.sh; needs the roscore, the nodelet and `rosbag play --pause` (node
 /player) of replay.launch.
 """
 
 import argparse
+import json
+import math
 import os
 import statistics
 import subprocess
@@ -50,10 +53,14 @@ class Observer(object):
     def __init__(self):
         self.lock = threading.Lock()
         self.models = []
+        self.tracked = []
+        self.geometry = None  # latest "stair geometry" diagnostics (level, message, values)
         self.debug_images = {}  # stamp -> Image
         self.processing = None  # latest "processing" diagnostics values
         self.model_status = None
         rospy.Subscriber(NODE + "/stair_model", StairModel, self.on_model, queue_size=100)
+        rospy.Subscriber(NODE + "/tracked_stair_model", StairModel, self.on_tracked,
+                         queue_size=100)
         rospy.Subscriber(NODE + "/debug_image", Image, self.on_debug, queue_size=10,
                          buff_size=2 ** 24)
         # RViz subscribes to these too; listening here keeps the demo independent of RViz.
@@ -67,6 +74,10 @@ class Observer(object):
         with self.lock:
             self.models.append(model)
 
+    def on_tracked(self, model):
+        with self.lock:
+            self.tracked.append(model)
+
     def on_debug(self, image):
         with self.lock:
             self.debug_images[image.header.stamp] = image
@@ -79,6 +90,8 @@ class Observer(object):
                     self.processing = values
                 elif status.name.endswith("stairnet: model"):
                     self.model_status = (status.level, status.message)
+                elif status.name.endswith("stairnet: stair geometry"):
+                    self.geometry = (status.level, status.message, values)
 
 
 def node_running(name):
@@ -123,6 +136,8 @@ def main():
     parser.add_argument("--screenshot-at", type=float, default=0.6,
                         help="take the screenshot at this fraction of the bag's duration")
     parser.add_argument("--bag", required=True, help="the bag being played (for its length)")
+    parser.add_argument("--sequence", default="",
+                        help="the bag's generated sequence folder (ground truth for reference)")
     args = parser.parse_args(rospy.myargv(sys.argv)[1:])
     os.makedirs(args.out, exist_ok=True)
 
@@ -175,8 +190,11 @@ def main():
 
     with observer.lock:
         models = list(observer.models)
+        tracked = list(observer.tracked)
         debug_images = dict(observer.debug_images)
+        geometry = observer.geometry
     summary = summarize(values, models)
+    summary += summarize_geometry(models, tracked, geometry, args.sequence)
     written = write_frames(models, debug_images, args.out, args.frames)
     summary.append("annotated frames: %s" % (", ".join(written) or "none"))
     summary.append("RViz screenshot: %s" % (shot if took_shot else "none"))
@@ -213,6 +231,69 @@ def summarize(values, models):
         out.append("points per frame (median): riser %d, tread %d" % (
             statistics.median(m.riser_point_count for m in models),
             statistics.median(m.tread_point_count for m in models)))
+    return out
+
+
+def finite(value):
+    return value is not None and math.isfinite(value)
+
+
+def median_of(values, unit_scale=1.0, fmt="%.3f"):
+    values = [v for v in values if finite(v)]
+    return fmt % (statistics.median(values) * unit_scale) if values else "n/a"
+
+
+def summarize_geometry(models, tracked, geometry, sequence_dir):
+    """The 3D stair model: per frame, tracked, and the tracked rise's frame-to-frame change."""
+    out = ["---- 3D stair model ----"]
+    if geometry:
+        out.append("stair geometry diagnostics: %s (gravity source %s)" % (
+            geometry[1], geometry[2].get("gravity source", "?")))
+    with_steps = [m for m in models if m.step_count > 0]
+    frames = sorted(set(m.header.frame_id for m in models))
+    out.append("per frame (~stair_model, frame %s): steps found in %d of %d frames; median "
+               "steps %s, rise %s m, run %s m, width %s m" % (
+                   "/".join(frames) or "-", len(with_steps), len(models),
+                   median_of([float(m.step_count) for m in with_steps], fmt="%.0f"),
+                   median_of([m.mean_rise for m in with_steps]),
+                   median_of([m.mean_run for m in with_steps]),
+                   median_of([m.width for m in with_steps])))
+    if sequence_dir:
+        path = os.path.join(sequence_dir, "sequence.json")
+        if os.path.isfile(path):
+            with open(path) as handle:
+                stair = json.load(handle).get("stair", {})
+            out.append("ground truth of the generated stair: %s, %s steps, rise %.3f m, run "
+                       "%.3f m, width %.3f m" % (
+                           stair.get("direction", "?"), stair.get("step_count", "?"),
+                           stair.get("rise", float("nan")), stair.get("run", float("nan")),
+                           stair.get("width", float("nan"))))
+    detected = [t for t in tracked if t.detected]
+    ids = sorted(set(t.stair_id for t in detected))
+    out.append("tracked (~tracked_stair_model, frame %s): %d messages, a stair in %d; stair "
+               "ids %s" % ("/".join(sorted(set(t.header.frame_id for t in tracked))) or "-",
+                           len(tracked), len(detected), ids or "none"))
+    if not detected:
+        return out
+    last = detected[-1]
+    out.append("tracked stair %d (last): %s, %d steps, rise %.3f m, run %.3f m, width %.3f m, "
+               "distance to first step %.2f m, confidence %.2f" % (
+                   last.stair_id, {1: "ascending", 2: "descending"}.get(last.direction,
+                                                                          "unknown"),
+                   last.step_count, last.mean_rise, last.mean_run, last.width,
+                   last.distance_to_first_step, last.confidence))
+    # Issue 6: the tracked model is steady (rise varies < 1 cm frame to frame). Changes between
+    # consecutive messages of the same stair.
+    changes = [abs(b.mean_rise - a.mean_rise) for a, b in zip(detected, detected[1:])
+               if a.stair_id == b.stair_id and finite(a.mean_rise) and finite(b.mean_rise)]
+    rises = [t.mean_rise for t in detected if finite(t.mean_rise)]
+    if changes:
+        worst = max(changes)
+        out.append("tracked rise frame to frame: max change %.1f mm, median %.2f mm over %d "
+                   "frame pairs; range %.1f mm (%.3f..%.3f m): %s the < 10 mm target" % (
+                       worst * 1e3, statistics.median(changes) * 1e3, len(changes),
+                       (max(rises) - min(rises)) * 1e3, min(rises), max(rises),
+                       "meets" if worst < 0.01 else "MISSES"))
     return out
 
 

@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "stairnet/stair_line.hpp"
 
 namespace stairnet {
@@ -41,7 +43,13 @@ class LineLinker {
   const LinkerParams& params() const { return params_; }
   void setParams(const LinkerParams& params) { params_ = params; }
 
-  // cells: one line type, network-input pixels. Appends the linked lines to `lines`.
+  // cells: one line type, network-input pixels. Appends the linked lines to `lines`, their
+  // endpoints clipped to `image_region` (network-input pixels: the camera image's part of the
+  // input, the rest is letterbox padding). A fit may otherwise run past the image's border, and
+  // a line with no part inside it is dropped.
+  void link(const std::vector<CellSegment>& cells, int input_size, const cv::Rect2f& image_region,
+            std::vector<StairLine>& lines);
+  // The same, clipped to the whole input square.
   void link(const std::vector<CellSegment>& cells, int input_size, std::vector<StairLine>& lines);
 
  private:

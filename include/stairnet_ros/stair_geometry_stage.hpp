@@ -68,8 +68,8 @@ class StairGeometryStage {
   FrameGeometry frameGeometry(const std_msgs::Header& camera_header);
 
   // Estimates the stair of `detection` and fills the geometry fields of `model` (header.stamp
-  // stays; header.frame_id becomes the frame the geometry is in and the lines' 3D endpoints are
-  // moved into it). Appends the "stair_geometry" markers to `markers` (may be null); fills
+  // becomes the image's; header.frame_id the frame the geometry is in, and the lines' 3D
+  // endpoints are moved into it). Appends the "stair_geometry" markers to `markers` (may be null); fills
   // `tracked` (may be null; returns whether it holds a tracked model to publish).
   bool process(const stairnet::Detection& detection,
                const stairnet::PinholeIntrinsics& depth_intrinsics, const cv::Size& color_size,

@@ -20,6 +20,9 @@
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <boost/make_shared.hpp>
 #include <boost/shared_ptr.hpp>
 #include <boost/thread/recursive_mutex.hpp>
@@ -31,6 +34,7 @@
 #include "stairnet_ros/latest_frame_slot.hpp"
 #include "stairnet_ros/line_markers.hpp"
 #include "stairnet_ros/node_statistics.hpp"
+#include "stairnet_ros/stair_geometry_stage.hpp"
 #include "stairnet_ros/stair_model_message.hpp"
 
 namespace stairnet_ros {
@@ -38,8 +42,9 @@ namespace stairnet_ros {
 // ROS adapter around stairnet::Pipeline (all algorithms live in stairnet_core). Subscribes to
 // rgb/image + depth/image + depth/camera_info (or rgb/image + rgb/camera_info with
 // ~use_depth: false) only while an output has subscribers, hands the newest frame to an
-// inference thread of its own and publishes ~stair_model, ~markers, ~riser_points,
-// ~tread_points, ~debug_image and ~depth_estimate with the input image's stamp.
+// inference thread of its own and publishes ~stair_model, ~tracked_stair_model, ~markers,
+// ~riser_points, ~tread_points, ~debug_image and ~depth_estimate with the input image's stamp.
+// With depth, the 3D stair model (StairGeometryStage) completes ~stair_model and ~markers.
 // docs/ros_interface.md lists topics and parameters.
 class StairNetNodelet : public nodelet::Nodelet {
  public:
@@ -129,13 +134,14 @@ class StairNetNodelet : public nodelet::Nodelet {
   bool shutting_down_ = false;  // set by the destructor: connectCb subscribes nothing after it
   std::unique_ptr<image_transport::ImageTransport> image_transport_;
   std::unique_ptr<image_transport::ImageTransport> private_image_transport_;
-  ros::Publisher model_pub_, markers_pub_, riser_pub_, tread_pub_;
+  ros::Publisher model_pub_, tracked_pub_, markers_pub_, riser_pub_, tread_pub_;
   image_transport::Publisher debug_pub_, depth_estimate_pub_;
 
   // Inputs (subscribed only while an output has subscribers).
   bool subscribed_ = false;
   image_transport::SubscriberFilter color_sub_, depth_sub_;
   message_filters::Subscriber<CameraInfo> info_sub_;
+  ros::Subscriber imu_sub_;  // gravity for the stair model when tf has none
   std::unique_ptr<message_filters::Synchronizer<ApproxRgbdPolicy>> approx_rgbd_sync_;
   std::unique_ptr<message_filters::Synchronizer<ExactRgbdPolicy>> exact_rgbd_sync_;
   std::unique_ptr<message_filters::Synchronizer<ApproxRgbPolicy>> approx_rgb_sync_;
@@ -153,6 +159,11 @@ class StairNetNodelet : public nodelet::Nodelet {
   stairnet::Detection detection_;
   DepthLookup depth_lookup_;
   DebugOverlay overlay_;
+  // The 3D stair model (null with ~stair_geometry: false). tf is listened to from start-up:
+  // bags publish /tf_static once, at their start.
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::unique_ptr<StairGeometryStage> geometry_;
   bool depth_estimate_enabled_ = false;
 
   // Model state, for connectCb and diagnostics.

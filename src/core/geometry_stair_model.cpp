@@ -16,6 +16,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegree = kPi / 180.0;
 // Slack on the plausibility limits for measurement noise (metres).
 constexpr double kLimitSlack = 0.005;
+// A riser cut by the image border counts as a step when it shows at least its typical height
+// less this (metres) or 10 % of it.
+constexpr double kCutRiserTolerance = 0.01;
 
 // Smallest positive column step between consecutive points of one row: the cloud's stride.
 int detectStride(const SurfaceClouds& clouds) {
@@ -120,6 +123,9 @@ struct StepBuild {
   double nosing_x = 0.0;
   double nosing_stddev = 0.0;
   bool nosing_valid = false;
+  // False when the height is inferred (a riser whose top the image border cuts): its rises are
+  // not measured.
+  bool height_measured = true;
   bool nosing_from_line = false;
   double y_low = 0.0, y_high = 0.0;
   double width = kNotEstimated, width_stddev = kNotEstimated;
@@ -160,6 +166,7 @@ struct StairModelEstimator::Impl {
   SegmentationParams segmentationParams(SurfaceClass surface, double tilt_deg) const {
     SegmentationParams seg;
     seg.min_points = std::max(10, params.min_surface_pixels / (stride * stride));
+    seg.max_gap = surface == kTread ? params.tread_max_gap : params.riser_max_gap;
     seg.min_separation = 0.5 * (surface == kTread ? params.min_rise : params.min_run);
     seg.max_tilt_rad = tilt_deg * kDegree;
     seg.min_inlier_ratio = params.min_inlier_ratio;
@@ -557,9 +564,9 @@ struct StairModelEstimator::Impl {
         step.nosing_stddev = 1.0 / std::sqrt(weights);
         step.nosing_valid = true;
       } else {
-        step.nosing_x = tread.low_edge.value;
-        step.nosing_stddev = tread.low_edge.stddev;
-        step.nosing_valid = false;
+        // The image border cuts the tread's front and no riser shows: its nosing is out of
+        // view, so it is no step of the visible flight (its surface still fixed the axes).
+        continue;
       }
       setLateral(step, tread);
       if (!std::isfinite(step.width) && step.riser >= 0) {
@@ -567,13 +574,31 @@ struct StairModelEstimator::Impl {
       }
       steps.push_back(step);
     }
-    // A riser alone places a step only when its top edge was seen (not the image border).
+    // A riser alone places a step when its top edge was seen, or when the image border cuts
+    // it within a few centimetres of a full riser's height (the nosing is at the border; the
+    // step's height is then inferred from the typical riser).
+    std::vector<double> riser_heights;
+    for (const Surface& riser : risers) {
+      if (riser.low_edge.real() && riser.high_edge.real()) {
+        riser_heights.push_back(riser.high_edge.value - riser.low_edge.value);
+      }
+    }
+    const double typical_height = riser_heights.empty() ? kNotEstimated : median(riser_heights);
     for (std::size_t r = 0; r < risers.size(); ++r) {
-      if (riser_used[r] || !risers[r].high_edge.real()) continue;
       const Surface& riser = risers[r];
+      if (riser_used[r] || !riser.high_edge.valid) continue;
+      const bool top_cut = !riser.high_edge.real();
+      if (top_cut &&
+          !(riser.low_edge.real() && std::isfinite(typical_height) &&
+            riser.high_edge.value - riser.low_edge.value >=
+                typical_height - std::max(kCutRiserTolerance, 0.1 * typical_height))) {
+        continue;
+      }
       StepBuild step;
       step.riser = static_cast<int>(r);
-      step.height = riser.high_edge.value + thickness;
+      step.height =
+          (top_cut ? riser.low_edge.value + typical_height : riser.high_edge.value) + thickness;
+      step.height_measured = !top_cut;
       step.height_stddev = riser.high_edge.stddev;
       step.nosing_x = riser.position - overhang;
       step.nosing_stddev = std::hypot(riser.position_stddev, overhang_stddev);
@@ -670,7 +695,7 @@ struct StairModelEstimator::Impl {
 
   // Rise of a step from its riser alone (riser bottom to tread), when its bottom edge is real.
   double riserRise(const StepBuild& step, double& stddev) const {
-    if (step.riser < 0) return kNotEstimated;
+    if (step.riser < 0 || !step.height_measured) return kNotEstimated;
     const Surface& riser = risers[static_cast<std::size_t>(step.riser)];
     if (!riser.low_edge.real()) return kNotEstimated;
     stddev = std::hypot(riser.low_edge.stddev, step.height_stddev);
@@ -784,6 +809,7 @@ struct StairModelEstimator::Impl {
       // Heights at the surfaces' centroids: a small or distant tread's tilt is poorly known,
       // its mean height well (and gravity, when given, is the better "up").
       const StepBuild& below = flight[i - 1];
+      if (!step.height_measured || !below.height_measured) continue;
       rise[i] = step.height - below.height;
       rise_sd[i] = hypot3(step.height_stddev, below.height_stddev, params.min_stddev);
     }

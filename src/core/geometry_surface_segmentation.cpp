@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <cstdio>
-#include <cstdlib>
 #include <numeric>
 #include <utility>
 
@@ -188,7 +186,6 @@ void SurfaceSegmenter::resplit(const SurfacePoints& points, SurfaceClass surface
   for (std::size_t label = 1; label + 1 < component_start_.size(); ++label) {
     const int begin = component_start_[label];
     const int count = component_start_[label + 1] - begin;
-    if (std::getenv("GEOM_DEBUG") && count >= 50) std::fprintf(stderr, "DBG comp %s %d\n", surface==kTread?"tread":"riser", count);
     if (count < params.min_points) continue;
     splitAndFit(points, surface, up, params, split_axis, begin, count, 0, fragments);
   }
@@ -198,7 +195,7 @@ void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass sur
                                    const Eigen::Vector3d& up, const SegmentationParams& params,
                                    const Eigen::Vector3d* split_axis, int begin, int count,
                                    int depth, std::vector<SurfaceFragment>& fragments) {
-  if (count < params.min_points) { if (std::getenv("GEOM_DEBUG")) std::fprintf(stderr, "DBG small leaf %d depth %d\n", count, depth); return; }
+  if (count < params.min_points) return;
   int* indices = order_.data() + begin;
   const auto size = static_cast<std::size_t>(count);
 
@@ -251,7 +248,6 @@ void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass sur
   };
   if (can_split && (split.valley_ratio <= params.max_valley_ratio ||
                     split.bimodality() >= params.min_bimodality)) {
-    if (std::getenv("GEOM_DEBUG")) std::fprintf(stderr, "DBG split %d depth %d sep %.3f valley %.2f bimod %.2f\n", count, depth, split.separation(), split.valley_ratio, split.bimodality());
     split_here();
     return;
   }
@@ -278,16 +274,13 @@ void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass sur
     split_here();
     return;
   }
-  const bool dbg = std::getenv("GEOM_DEBUG") != nullptr;
-  if (dbg) std::fprintf(stderr, "DBG %s count %d depth %d split valid %d sep %.3f valley %.2f bimod %.2f fit %d ratio %.3f rms %.4f c %.2f %.2f %.2f free_tilt %.2f\n", surface==kTread?"tread":"riser", count, depth, split.valid, split.separation(), split.valley_ratio, split.bimodality(), fragment.fit.valid, fragment.inlierRatio(), fragment.fit.residual_rms, fragment.fit.centroid.x(), fragment.fit.centroid.y(), fragment.fit.centroid.z(), fragment.fit.free_tilt_rad);
   if (!fragment.fit.valid || fragment.inlierRatio() < params.min_inlier_ratio) return;
   if (too_rough) {
-    if (dbg) std::fprintf(stderr, "DBG  -> dropped rms (limit %.4f)\n", params.max_residual_rms + params.max_residual_rms_per_m2 * distance_sq);
     return;
   }
   Eigen::Vector3d view = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < size; i += 16) view += points.ray(indices[i]).cast<double>();
-  if (!fragment.fit.plausible(prior, view.normalized())) { if (dbg) std::fprintf(stderr, "DBG  -> implausible\n"); return; }
+  if (!fragment.fit.plausible(prior, view.normalized())) return;
   fragments.push_back(fragment);
 }
 

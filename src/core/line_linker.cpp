@@ -36,12 +36,40 @@ bool joined(const CellSegment& a, const CellSegment& b, double join_distance) {
          segmentDistance(a, b) <= join_distance;
 }
 
+// Below this |slope| a line is treated as horizontal when clipping (its y hardly changes).
+constexpr double kMinClipSlope = 1e-9;
+
+// The part of y = slope * x + intercept, x in [x_min, x_max], inside `region`; false when none.
+bool clipToRegion(double slope, double intercept, const cv::Rect2f& region, double& x_min,
+                  double& x_max) {
+  const double left = region.x, right = double(region.x) + region.width;
+  const double top = region.y, bottom = double(region.y) + region.height;
+  x_min = std::max(x_min, left);
+  x_max = std::min(x_max, right);
+  if (std::abs(slope) > kMinClipSlope) {
+    const double x_at_top = (top - intercept) / slope;
+    const double x_at_bottom = (bottom - intercept) / slope;
+    x_min = std::max(x_min, std::min(x_at_top, x_at_bottom));
+    x_max = std::min(x_max, std::max(x_at_top, x_at_bottom));
+  } else if (intercept < top || intercept > bottom) {
+    return false;
+  }
+  return x_min <= x_max;
+}
+
 }  // namespace
 
 LineLinker::LineLinker(LinkerParams params) : params_(params) {}
 
 void LineLinker::link(const std::vector<CellSegment>& cells, int input_size,
                       std::vector<StairLine>& lines) {
+  link(cells, input_size,
+       cv::Rect2f(0.0f, 0.0f, static_cast<float>(input_size), static_cast<float>(input_size)),
+       lines);
+}
+
+void LineLinker::link(const std::vector<CellSegment>& cells, int input_size,
+                      const cv::Rect2f& image_region, std::vector<StairLine>& lines) {
   // 1. Threshold, then sort by confidence (ties by input order, so results are deterministic).
   order_.clear();
   for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
@@ -184,10 +212,19 @@ void LineLinker::link(const std::vector<CellSegment>& cells, int input_size,
   const LineType type = cells.empty() ? LineType::kConvex : cells.front().type;
   for (const GroupFit& fit : fits_) {
     if (!fit.alive || fit.cell_count < params_.min_group_cells) continue;
+    double x_min = fit.min_x, x_max = fit.max_x;
+    if (!clipToRegion(fit.slope, fit.intercept, image_region, x_min, x_max)) continue;
+    // Clamped as well: float rounding must not put an end a hair outside the region.
+    const auto end_at = [&](double x) {
+      return cv::Point2f(
+          std::clamp(static_cast<float>(x), image_region.x, image_region.x + image_region.width),
+          std::clamp(static_cast<float>(y_at(fit, x)), image_region.y,
+                     image_region.y + image_region.height));
+    };
     StairLine line;
     line.type = type;
-    line.start = {static_cast<float>(fit.min_x), static_cast<float>(y_at(fit, fit.min_x))};
-    line.end = {static_cast<float>(fit.max_x), static_cast<float>(y_at(fit, fit.max_x))};
+    line.start = end_at(x_min);
+    line.end = end_at(x_max);
     line.slope = fit.slope;
     line.intercept = fit.intercept;
     line.confidence = static_cast<float>(fit.confidence_sum / fit.cell_count);

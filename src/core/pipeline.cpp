@@ -36,6 +36,11 @@ void PostProcessor::run(const NetworkOutputs& outputs, const FrameInput& frame,
   // the linker, whatever order the two parameters are in.
   const float decode_threshold =
       std::min(params_.cell_confidence, params_.linker.confidence_threshold);
+  // Lines end at the camera image's border, not in the letterbox padding.
+  const cv::Point2f region_start = letterbox.imageToInput({0.0f, 0.0f});
+  const cv::Point2f region_end = letterbox.imageToInput(
+      cv::Point2f(letterbox.imageSize().width, letterbox.imageSize().height));
+  const cv::Rect2f image_region(region_start, region_end);
   for (const LineType type : kLineTypes) {
     type_cells_.clear();
     decodeCells(outputs, type, decode_threshold, type_cells_);
@@ -45,7 +50,7 @@ void PostProcessor::run(const NetworkOutputs& outputs, const FrameInput& frame,
       }
     }
     type_lines_.clear();
-    linker_.link(type_cells_, outputs.inputSize(), type_lines_);
+    linker_.link(type_cells_, outputs.inputSize(), image_region, type_lines_);
     for (const StairLine& line : type_lines_) detection.lines.push_back(toImage(line, letterbox));
   }
   detection.timings.decode_link_ms = stage.lap();

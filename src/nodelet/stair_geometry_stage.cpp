@@ -1,7 +1,9 @@
 #include "stairnet_ros/stair_geometry_stage.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <utility>
 
 #include <tf2_eigen/tf2_eigen.h>
@@ -28,6 +30,20 @@ std_msgs::ColorRGBA color(float r, float g, float b, float a) {
   c.b = b;
   c.a = a;
   return c;
+}
+
+// tf2's lookups with a timeout wait on ROS time, which stands still while a bag is paused or
+// over: a transform that never comes would block the inference thread (and unloading) for good.
+// This waits at most `timeout_s` of wall time, then throws tf2's error.
+geometry_msgs::TransformStamped lookupWithin(const tf2_ros::Buffer& tf, const std::string& target,
+                                             const std::string& source, const ros::Time& stamp,
+                                             double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(std::max(0.0, timeout_s));
+  while (!tf.canTransform(target, source, stamp) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return tf.lookupTransform(target, source, stamp);
 }
 
 void moveLinePoint(geometry_msgs::Point& point, const Eigen::Isometry3d& target_from_camera) {
@@ -113,9 +129,9 @@ FrameGeometry StairGeometryStage::frameGeometry(const std_msgs::Header& camera_h
   std::string problem;
   if (tf_) {
     try {
-      const geometry_msgs::TransformStamped t =
-          tf_->lookupTransform(params_.target_frame, camera_header.frame_id, camera_header.stamp,
-                               ros::Duration(params_.tf_timeout));
+      const geometry_msgs::TransformStamped t = lookupWithin(
+          *tf_, params_.target_frame, camera_header.frame_id, camera_header.stamp,
+          params_.tf_timeout);
       geometry.frame_id = params_.target_frame;
       geometry.target_from_camera = tf2::transformToEigen(t);
       geometry.gravity = -Eigen::Vector3d::UnitZ();
@@ -172,7 +188,9 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   observation.gravity_aligned = geometry.source != GravitySource::kNone;
   estimator_.estimate(observation, estimate_);
 
-  // The whole message moves into the geometry's frame: lines' 3D endpoints too.
+  // The whole message moves into the geometry's frame (lines' 3D endpoints too) and carries the
+  // image's stamp.
+  model.header.stamp = camera_header.stamp;
   model.header.frame_id = geometry.frame_id;
   for (StairLine& line : model.lines) {
     moveLinePoint(line.start, geometry.target_from_camera);
@@ -190,9 +208,9 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   std::string tracking_problem;
   if (params_.track && tracked && geometry.source == GravitySource::kTf && tf_) {
     try {
-      const Eigen::Isometry3d fixed_from_target = tf2::transformToEigen(tf_->lookupTransform(
-          params_.fixed_frame, params_.target_frame, camera_header.stamp,
-          ros::Duration(params_.tf_timeout)));
+      const Eigen::Isometry3d fixed_from_target = tf2::transformToEigen(
+          lookupWithin(*tf_, params_.fixed_frame, params_.target_frame, camera_header.stamp,
+                       params_.tf_timeout));
       const stairnet::StairEstimate in_fixed = transformEstimate(estimate_, fixed_from_target);
       const Eigen::Vector3d robot = fixed_from_target.translation();
       last_track_id_ = tracker_.update(in_fixed, camera_header.stamp.toSec(), robot);

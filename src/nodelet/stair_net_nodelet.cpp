@@ -74,6 +74,7 @@ StairNetNodelet::~StairNetNodelet() {
   }
   // No callback can reach `this` any more; the publishers go with the members.
   model_pub_.shutdown();
+  tracked_pub_.shutdown();
   markers_pub_.shutdown();
   riser_pub_.shutdown();
   tread_pub_.shutdown();
@@ -101,6 +102,16 @@ void StairNetNodelet::onInit() {
   updater_->setHardwareID("stairnet:" + params_.model_path);
   updater_->add("model", this, &StairNetNodelet::diagnoseModel);
   updater_->add("processing", this, &StairNetNodelet::diagnoseProcessing);
+  // The 3D stair model needs the clouds: none in RGB-only mode.
+  const StairGeometryParams geometry_params = readStairGeometryParams(private_nh);
+  if (geometry_params.enabled && params_.use_depth) {
+    tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+    geometry_ = std::make_unique<StairGeometryStage>(geometry_params, tf_buffer_);
+    updater_->add("stair geometry", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+      geometry_->diagnose(status);
+    });
+  }
   // A steady timer: diagnostics and the input watchdog keep running while a bag's clock pauses.
   diagnostics_timer_ =
       private_nh.createSteadyTimer(ros::WallDuration(0.5), &StairNetNodelet::watchInputs, this);
@@ -183,6 +194,8 @@ void StairNetNodelet::advertiseOutputs() {
   // Holding the lock keeps connectCb from seeing half-initialized publishers.
   std::lock_guard<std::mutex> lock(connect_mutex_);
   model_pub_ = private_nh.advertise<StairModel>("stair_model", 5, connect, connect, alive_);
+  tracked_pub_ =
+      private_nh.advertise<StairModel>("tracked_stair_model", 5, connect, connect, alive_);
   markers_pub_ =
       private_nh.advertise<visualization_msgs::MarkerArray>("markers", 5, connect, connect, alive_);
   riser_pub_ =
@@ -196,7 +209,8 @@ void StairNetNodelet::advertiseOutputs() {
 }
 
 bool StairNetNodelet::anyOutputSubscribed() const {
-  return model_pub_.getNumSubscribers() > 0 || markers_pub_.getNumSubscribers() > 0 ||
+  return model_pub_.getNumSubscribers() > 0 || tracked_pub_.getNumSubscribers() > 0 ||
+         markers_pub_.getNumSubscribers() > 0 ||
          riser_pub_.getNumSubscribers() > 0 || tread_pub_.getNumSubscribers() > 0 ||
          debug_pub_.getNumSubscribers() > 0 || depth_estimate_pub_.getNumSubscribers() > 0;
 }
@@ -236,6 +250,14 @@ void StairNetNodelet::subscribeInputs() {
       throw;
     }
     info_sub_.subscribe(nh, "depth/camera_info", queue);
+    if (geometry_) {
+      // The D435i's accelerometer at a few hundred Hz: a deep queue, cheap callbacks.
+      const boost::function<void(const sensor_msgs::ImuConstPtr&)> imu_callback =
+          [this](const sensor_msgs::ImuConstPtr& imu) {
+            guarded("imu callback", [&] { geometry_->imuCallback(imu); });
+          };
+      imu_sub_ = nh.subscribe<sensor_msgs::Imu>("imu", 200, imu_callback, alive_);
+    }
   } else {
     info_sub_.subscribe(nh, "rgb/camera_info", queue);
   }
@@ -261,6 +283,7 @@ void StairNetNodelet::unsubscribeInputs() {
   color_sub_.unsubscribe();
   depth_sub_.unsubscribe();
   info_sub_.unsubscribe();
+  imu_sub_.shutdown();
   subscribed_ = false;
   slot_.clear();
   NODELET_DEBUG("no subscribers: unsubscribed from the inputs");
@@ -501,17 +524,34 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   auto model = boost::make_shared<StairModel>();
   StairModelTimings timings;
   timings.inference_ms = detection_.timings.inference_ms;
-  const double node_ms = node_clock.lap();
+  double node_ms = node_clock.lap();
   timings.postprocess_ms = std::max(0.0, node_ms - detection_.timings.inference_ms);
   fillStairModel(detection_, depth_lookup_, header, timings, params_.stair_model, *model);
 
-  // Here the per-frame results are complete and nothing is published yet: `model` (lines,
-  // counts, timings), `markers` (null when ~markers has no subscriber), `detection_.clouds`
-  // (in `header.frame_id`). Later stages (the 3D stair model) complete them here.
+  // The 3D stair model: geometry into `model` (which moves into ~target_frame when tf allows),
+  // its markers into `markers`, the tracked stair into `tracked`. It runs on every frame, also
+  // without subscribers to its outputs, so that the tracker sees every detection.
+  boost::shared_ptr<StairModel> tracked;
+  if (with_depth && geometry_) {
+    tracked = boost::make_shared<StairModel>();
+    if (!geometry_->process(detection_, frame.depth_intrinsics, input.image.size(), header,
+                            *model, markers.get(), tracked.get())) {
+      tracked.reset();
+    }
+    const double geometry_ms = node_clock.lap();
+    node_ms += geometry_ms;
+    model->postprocess_ms += static_cast<float>(geometry_ms);
+  }
 
   model->latency_ms = static_cast<float>((ros::Time::now() - frame.header.stamp).toSec() * 1e3);
+  if (tracked) {
+    tracked->inference_ms = model->inference_ms;
+    tracked->postprocess_ms = model->postprocess_ms;
+    tracked->latency_ms = model->latency_ms;
+  }
 
   if (model_pub_.getNumSubscribers() > 0) model_pub_.publish(model);
+  if (tracked && tracked_pub_.getNumSubscribers() > 0) tracked_pub_.publish(tracked);
   if (markers) markers_pub_.publish(markers);
   if (riser_cloud) riser_pub_.publish(riser_cloud);
   if (tread_cloud) tread_pub_.publish(tread_cloud);

@@ -425,6 +425,66 @@ TEST(LineLinking, ThroughTheLetterboxEndpointsLandOnTheImageLines) {
   EXPECT_NEAR(mapped_cell.end.y, 30.0f, 1e-4);
 }
 
+// Two cells on y = 0.5 x + offset, x in [0, 32] (columns 0 and 1).
+std::vector<CellSegment> slantedCells(float offset) {
+  std::vector<CellSegment> cells(2);
+  cells[0].row = static_cast<int>(offset / 8);
+  cells[1].row = cells[0].row + 1;
+  cells[0].col = 0;
+  cells[1].col = 1;
+  cells[0].confidence = cells[1].confidence = 0.9f;
+  cells[0].start = {0, offset};
+  cells[0].end = {16, offset + 8};
+  cells[1].start = {16, offset + 8};
+  cells[1].end = {32, offset + 16};
+  return cells;
+}
+
+TEST(LineLinking, EndpointsAreClippedToTheImageRegion) {
+  // The line y = 0.5 x + 20 enters the region (top at y = 24) at x = 8.
+  LineLinker linker;
+  std::vector<StairLine> lines;
+  linker.link(slantedCells(20), kInput, cv::Rect2f(0, 24, kInput, kInput - 48), lines);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NEAR(lines[0].start.x, 8.0f, 1e-4);
+  EXPECT_NEAR(lines[0].start.y, 24.0f, 1e-4);
+  EXPECT_NEAR(lines[0].end.x, 32.0f, 1e-4);
+  EXPECT_NEAR(lines[0].end.y, 36.0f, 1e-4);
+  EXPECT_NEAR(lines[0].slope, 0.5, 1e-9);
+  EXPECT_NEAR(lines[0].intercept, 20.0, 1e-6);
+  // Without a region the whole input square bounds it: nothing to clip here.
+  lines.clear();
+  linker.link(slantedCells(20), kInput, lines);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NEAR(lines[0].start.x, 0.0f, 1e-4);
+  EXPECT_NEAR(lines[0].start.y, 20.0f, 1e-4);
+}
+
+TEST(LineLinking, LineWhollyInTheLetterboxPaddingIsDropped) {
+  // y from 20 to 36, the region starts at y = 40.
+  LineLinker linker;
+  std::vector<StairLine> lines;
+  linker.link(slantedCells(20), kInput, cv::Rect2f(0, 40, kInput, kInput - 80), lines);
+  EXPECT_TRUE(lines.empty()) << describe(lines);
+}
+
+TEST(LineLinking, ClippedEndpointsMapInsideTheCameraImage) {
+  // 640x480 into 512: scale 0.8, 80 image rows of padding on top (input rows 0-64). A fit from
+  // input y = 60 would end at image y = 60 / 0.8 - 80 = -5; clipped, it starts on row 0.
+  const Letterbox letterbox(cv::Size(640, 480), kInput);
+  const cv::Rect2f region(letterbox.imageToInput({0, 0}), letterbox.imageToInput({640, 480}));
+  LineLinker linker;
+  std::vector<StairLine> lines;
+  linker.link(slantedCells(60), kInput, region, lines);
+  ASSERT_EQ(lines.size(), 1u);
+  const StairLine mapped = toImage(lines[0], letterbox);
+  EXPECT_NEAR(mapped.start.x, 10.0f, 1e-3);  // input x = 8
+  EXPECT_NEAR(mapped.start.y, 0.0f, 1e-3);
+  EXPECT_GE(mapped.start.y, -1e-3f);
+  EXPECT_NEAR(mapped.end.x, 40.0f, 1e-3);
+  EXPECT_NEAR(mapped.end.y, 76.0f / 0.8f - 80.0f, 1e-3);
+}
+
 TEST(LineLinking, NoAllocationOnceWarm) {
   NetworkOutputs outputs;
   outputs.allocate(kInput, kRows, kCols);

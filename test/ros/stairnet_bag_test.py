@@ -2,12 +2,16 @@
 """rostest: the nodelet on a generated bag played by a real `rosbag play --clock`.
 
 Checks that hold with any model: lazy subscription, every output carries an input stamp and the
-depth frame, clouds are back-projections of the bag's depth, 3D line endpoints project onto the
+right frame, clouds are back-projections of the bag's depth, 3D line endpoints project onto the
 image endpoints, markers follow the lines of their frame (DELETEALL first), the StairModel's
-counts match the clouds, and frames in = processed + dropped in the diagnostics. With the
-bundled demo model also: stairs found in at least half of the frames and >= 95 % of riser/tread
-points on ground-truth riser/tread pixels."""
+counts match the clouds, and frames in = processed + dropped in the diagnostics. The 3D stair
+model: with the bag's tf the StairModel is in base_link (~target_frame) and gravity-aligned, the
+tracked model arrives with every frame in odom (~fixed_frame), a tracked stair keeps one id,
+geometry fields are finite and consistent wherever steps were found, and the geometry markers
+are in base_link / odom. With the bundled demo model also: stairs found in at least half of the
+frames and >= 95 % of riser/tread points on ground-truth riser/tread pixels."""
 
+import json
 import math
 import os
 import subprocess
@@ -35,6 +39,7 @@ COLOR = "/camera/color/image_raw"
 DEPTH = "/camera/aligned_depth_to_color/image_raw"
 DEPTH_INFO = "/camera/aligned_depth_to_color/camera_info"
 FRAME = "camera_color_optical_frame"
+TARGET_FRAME, FIXED_FRAME = "base_link", "odom"  # config/stairnet.yaml
 # Ascending: risers and treads are both in view (from the top of a descent only treads are).
 FRAMES, RATE, SEED, DIRECTION = 30, 15, 1, "ascending"
 PLAY_RATE = 0.5  # slower than real time, so that most frames are processed on 2 cores
@@ -90,6 +95,31 @@ def is_nan_point(p):
     return math.isnan(p.x) and math.isnan(p.y) and math.isnan(p.z)
 
 
+def matrix_of(transform):
+    """4 x 4 parent_from_child of a sequence.json transform (translation, rotation x y z w)."""
+    x, y, z, w = transform["rotation"]
+    m = np.eye(4)
+    m[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                 [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                 [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    m[:3, 3] = transform["translation"]
+    return m
+
+
+def parent_from_child(static_transforms, parent, child):
+    """Composes the static chain parent -> ... -> child."""
+    m = np.eye(4)
+    while child != parent:
+        link = next(t for t in static_transforms if t["child"] == child)
+        m = matrix_of(link["transform"]) @ m
+        child = link["parent"]
+    return m
+
+
+def finite(*values):
+    return all(math.isfinite(v) for v in values)
+
+
 class StairNetBagTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -111,6 +141,9 @@ class StairNetBagTest(unittest.TestCase):
                 elif cls.info is None:
                     cls.info = message
         cls.index_of = {stamp: i for i, stamp in enumerate(cls.stamps)}
+        with open(os.path.join(cls.sequence_dir, "sequence.json")) as f:
+            statics = json.load(f)["static_transforms"]
+        cls.camera_from_target = np.linalg.inv(parent_from_child(statics, TARGET_FRAME, FRAME))
         cls.diagnostics = rt.DiagnosticsWatcher()
         status = cls.diagnostics.wait_for(NODE + ": model", DiagnosticStatus.OK, "loaded", 90)
         assert status, "model %s never loaded: %s" % (cls.model_path,
@@ -136,6 +169,7 @@ class StairNetBagTest(unittest.TestCase):
 
     def test_2_bag_replay(self):
         models = rt.Collector("/%s/stair_model" % NODE, StairModel, queue_size=100)
+        tracked = rt.Collector("/%s/tracked_stair_model" % NODE, StairModel, queue_size=100)
         markers = rt.Collector("/%s/markers" % NODE, MarkerArray, queue_size=100)
         risers = rt.Collector("/%s/riser_points" % NODE, PointCloud2, queue_size=100)
         treads = rt.Collector("/%s/tread_points" % NODE, PointCloud2, queue_size=100)
@@ -167,7 +201,7 @@ class StairNetBagTest(unittest.TestCase):
         received = models.snapshot()
         # The last clouds and images may still be on their way (megabytes each).
         rt.wait_until(lambda: all(len(c.snapshot()) >= len(received)
-                                  for c in (markers, risers, treads, debug)), 20)
+                                  for c in (tracked, markers, risers, treads, debug)), 20)
         print("model %s: frames in %d, processed %d, dropped %d, rejected %d; %d StairModels" % (
             self.model_path, counts["frames in"], counts["frames processed"],
             counts["frames dropped"], counts["frames rejected"], len(received)))
@@ -178,6 +212,11 @@ class StairNetBagTest(unittest.TestCase):
         self.assertGreater(len(received), 0)
 
         self.check_models(received)
+        self.check_tracked(received, tracked.snapshot())
+        geometry = self.diagnostics.latest(NODE + ": stair geometry")
+        self.assertIsNotNone(geometry, "no 'stair geometry' diagnostics")
+        self.assertEqual(geometry.level, DiagnosticStatus.OK, geometry.message)
+        self.assertIn("gravity from tf", geometry.message)
         self.check_markers(received, markers.snapshot())
         self.check_clouds(received, risers.snapshot(), RISER)
         self.check_clouds(received, treads.snapshot(), TREAD)
@@ -196,7 +235,11 @@ class StairNetBagTest(unittest.TestCase):
         width, height = self.info.width, self.info.height
         for model in models:
             self.assertIn(model.header.stamp, self.index_of, "stamp is no input stamp")
-            self.assertEqual(model.header.frame_id, FRAME)
+            # Every 3D field, the lines' endpoints too, is in ~target_frame: the bag has its tf.
+            self.assertEqual(model.header.frame_id, TARGET_FRAME)
+            self.assertTrue(model.gravity_aligned)
+            self.assertEqual(model.stair_id, 0, "per-frame models carry no track id")
+            self.check_geometry(model)
             self.assertGreater(model.inference_ms, 0.0)
             self.assertGreaterEqual(model.postprocess_ms, 0.0)
             self.assertTrue(math.isfinite(model.latency_ms))
@@ -207,20 +250,63 @@ class StairNetBagTest(unittest.TestCase):
                 self.assertLessEqual(line.image_start.x, line.image_end.x, "left endpoint first")
                 for image_point, point in ((line.image_start, line.start),
                                            (line.image_end, line.end)):
-                    # Inside the image up to one grid cell: the core fits lines through cell
-                    # predictions and may extend an end past the border (seen: y = -10 px).
-                    margin_x, margin_y = width / 8.0, height / 16.0
-                    self.assertTrue(-margin_x <= image_point.x <= width + margin_x and
-                                    -margin_y <= image_point.y <= height + margin_y,
+                    # The linker clips fitted lines to the image (up to float rounding).
+                    margin = 0.01
+                    self.assertTrue(-margin <= image_point.x <= width + margin and
+                                    -margin <= image_point.y <= height + margin,
                                     "image endpoint (%.2f, %.2f) outside the %dx%d image" % (
                                         image_point.x, image_point.y, width, height))
                     if is_nan_point(point):
                         continue
-                    self.assertTrue(MIN_DEPTH <= point.z <= MAX_DEPTH)
+                    in_camera = self.camera_from_target @ np.array([point.x, point.y, point.z,
+                                                                    1.0])
+                    self.assertTrue(MIN_DEPTH - 1e-4 <= in_camera[2] <= MAX_DEPTH + 1e-4)
                     # Back-projected at the endpoint (pixel centres at +0.5).
-                    u, v = project(np.array([[point.x, point.y, point.z]]), self.info)
+                    u, v = project(in_camera[None, :3], self.info)
                     self.assertAlmostEqual(u[0], image_point.x - 0.5, delta=0.01)
                     self.assertAlmostEqual(v[0], image_point.y - 0.5, delta=0.01)
+
+    def check_geometry(self, model):
+        """Consistency of the geometry fields, whatever the model found."""
+        self.assertEqual(len(model.steps), model.step_count)
+        if model.step_count == 0:
+            self.assertTrue(math.isnan(model.mean_rise), "a rise without steps")
+            return
+        self.assertTrue(model.detected)
+        self.assertTrue(finite(model.mean_rise, model.distance_to_first_step, model.confidence))
+        self.assertTrue(0.0 < model.mean_rise < 1.0, model.mean_rise)
+        if model.step_count >= 2:
+            self.assertTrue(finite(model.mean_run) and model.mean_run > 0.0, model.mean_run)
+        q = model.stair_pose.orientation
+        self.assertAlmostEqual(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w, 1.0, places=4)
+        for index, step in enumerate(model.steps):
+            self.assertEqual(step.index, index)
+            self.assertTrue(math.isnan(step.rise) or step.rise > 0.0, step.rise)
+            self.assertTrue(finite(step.nosing_start.x, step.nosing_start.y, step.nosing_start.z,
+                                   step.nosing_end.x, step.nosing_end.y, step.nosing_end.z))
+
+    def check_tracked(self, models, tracked):
+        """~tracked_stair_model: with every processed frame, in odom, one id per stair."""
+        self.assertEqual([t.header.stamp for t in tracked], [m.header.stamp for m in models])
+        ids = set()
+        for t in tracked:
+            self.assertEqual(t.header.frame_id, FIXED_FRAME)
+            self.assertEqual(t.lines, [], "the tracked model holds geometry only")
+            if not t.detected:
+                self.assertEqual(t.step_count, 0)
+                continue
+            self.assertNotEqual(t.stair_id, 0)
+            self.assertTrue(t.gravity_aligned)
+            ids.add(t.stair_id)
+            self.check_geometry(t)
+        steps = [m.step_count for m in models]
+        rises = [t.mean_rise for t in tracked if t.detected]
+        print("3D stair model: steps found in %d of %d frames (%s); tracked in %d frames, "
+              "stair ids %s, mean rise %s" % (
+                  sum(1 for n in steps if n > 0), len(steps), steps, len(rises), sorted(ids),
+                  ["%.3f" % r for r in rises]))
+        # The bag holds one stair: once tracked, it keeps its id.
+        self.assertLessEqual(len(ids), 1, "one stair got several track ids: %s" % sorted(ids))
 
     def check_markers(self, models, arrays):
         by_stamp = {model.header.stamp: model for model in models}
@@ -237,8 +323,19 @@ class StairNetBagTest(unittest.TestCase):
             for line in model.lines:
                 lines_of["convex" if line.type == StairLine.CONVEX else "concave"] += 1
             shown = {"convex": 0, "concave": 0}
+            geometry_ids = set()
             for marker in array.markers[1:]:
                 self.assertEqual(marker.header.stamp, first.header.stamp)
+                if marker.ns == "stair_geometry":
+                    # Per frame (ids 0-2) in the target frame, tracked (10-12) in the fixed one.
+                    self.assertIn(marker.id, (0, 1, 2, 10, 11, 12))
+                    self.assertEqual(marker.header.frame_id,
+                                     TARGET_FRAME if marker.id < 10 else FIXED_FRAME)
+                    self.assertIn(marker.action, (Marker.ADD, Marker.DELETE))
+                    if marker.id < 10:
+                        self.assertEqual(marker.action == Marker.ADD, model.step_count > 0)
+                    geometry_ids.add(marker.id)
+                    continue
                 self.assertEqual(marker.header.frame_id, FRAME)
                 self.assertEqual(marker.action, Marker.ADD)
                 self.assertEqual(marker.type, Marker.LINE_LIST)
@@ -252,6 +349,7 @@ class StairNetBagTest(unittest.TestCase):
                     self.assertTrue(MIN_DEPTH <= p.z <= MAX_DEPTH)
             for ns in shown:
                 self.assertLessEqual(shown[ns], lines_of[ns])
+            self.assertEqual(geometry_ids, {0, 1, 2, 10, 11, 12})
 
     def check_clouds(self, models, clouds, surface):
         by_stamp = {model.header.stamp: model for model in models}

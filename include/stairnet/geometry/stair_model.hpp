@@ -31,6 +31,12 @@ struct StairModelParams {
   // and this share of plane inliers.
   int min_surface_pixels = 400;
   double min_inlier_ratio = 0.5;
+  // Pixels of one class up to this many (strided) pixels apart are connected (SegmentationParams::
+  // max_gap): speckled depth dropouts leave a tread's valid pixels in crumbs. Risers are not
+  // bridged: touching risers would then have to be split along the climbing axis, where depth
+  // noise blurs them.
+  int tread_max_gap = 2;
+  int riser_max_gap = 0;
   // A tread and a riser belong to one step when the riser's top meets the tread's front edge
   // within this distance (metres).
   double surface_match_distance = 0.06;

@@ -313,10 +313,6 @@ void dumpScene(const synth::SyntheticFrame& frame, const Truth& truth, const Sta
   cv::imwrite("/tmp/stair_eval_classes.png", frame.class_mask * 100);
   cv::imwrite("/tmp/stair_eval_steps.png", frame.step_mask * 20);
   cv::imwrite("/tmp/stair_eval_image.png", frame.bgr);
-  if (std::getenv("GEOM_DEBUG")) {
-    cv::Mat valid = (frame.depth_mm > 0) & (frame.class_mask == kRiser);
-    cv::imwrite("/tmp/geom_base/riser_valid.png", valid);
-  }
   for (const StairStepEstimate& s : e.steps) {
     const Eigen::Vector3d a = truth.stair_from_world * s.nosing_start;
     const Eigen::Vector3d b = truth.stair_from_world * s.nosing_end;
