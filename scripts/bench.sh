@@ -7,8 +7,10 @@
 #    riser/tread extraction ours vs PCL plane RANSAC, and every other core benchmark;
 # b. forward pass OpenCV DNN vs PyTorch eager (scripts/bench_forward.py);
 # c. paper metrics of the deployed pipeline on generated data (stairnet_eval, demo model);
-# d. node end-to-end latency and throughput on the demo bag (scripts/bench_node_latency.py).
-# Writes build/bench.json (Google Benchmark), build/bench_{forward,eval,node}.json,
+# d. node end-to-end latency and throughput on the demo bag (scripts/bench_node_latency.py);
+# e. node overhead beyond the forward pass and its resident memory while it is fed
+#    NODE_MEMORY_FRAMES frames (default 5000; scripts/bench_node_resources.py, issue 5 item 8).
+# Writes build/bench.json (Google Benchmark), build/bench_{forward,eval,node,node_resources}.json,
 # build/bench_results.json (all of it), bench/RESULTS.md and bench/latency_histogram.png.
 # STAIRNET_BENCH_BIN_DIR overrides where the binaries are (a core-only build folder works for
 # a-c); BENCH_FILTER passes a --benchmark_filter to stairnet_bench.
@@ -31,7 +33,7 @@ if [ ! -x "$bin_dir/stairnet_bench" ]; then
   exit 1
 fi
 
-echo "bench: [1/4] Google Benchmark ($bin_dir/stairnet_bench)"
+echo "bench: [1/5] Google Benchmark ($bin_dir/stairnet_bench)"
 filter=()
 if [ -n "${BENCH_FILTER:-}" ]; then filter=(--benchmark_filter="$BENCH_FILTER"); fi
 STAIRNET_DEMO_MODEL=$(realpath -m "$demo_model") "$bin_dir/stairnet_bench" \
@@ -41,12 +43,12 @@ STAIRNET_DEMO_MODEL=$(realpath -m "$demo_model") "$bin_dir/stairnet_bench" \
 # One thread each by default: on a shared machine PyTorch's OpenMP workers spin at barriers and a
 # multi-thread run measures the load. FORWARD_THREADS="1 $threads" adds a run with all cores.
 forward_threads=${FORWARD_THREADS:-1}
-echo "bench: [2/4] forward pass, OpenCV DNN vs PyTorch eager, threads: $forward_threads"
+echo "bench: [2/5] forward pass, OpenCV DNN vs PyTorch eager, threads: $forward_threads"
 # shellcheck disable=SC2086
 /usr/bin/python3 scripts/bench_forward.py --threads $forward_threads --repeats 3 \
   --json build/bench_forward.json
 
-echo "bench: [3/4] stairnet_eval on generated data"
+echo "bench: [3/5] stairnet_eval on generated data"
 eval_data=build/bench_eval_data
 rm -f build/bench_eval.json
 if [ -f "$demo_model" ]; then
@@ -61,7 +63,7 @@ else
   missing+=(--missing "eval=no demo model at $demo_model (scripts/train_demo_model.sh makes it)")
 fi
 
-echo "bench: [4/4] node latency on the demo bag"
+echo "bench: [4/5] node latency on the demo bag"
 rm -f build/bench_node.json
 bag=${STAIRNET_BENCH_BAG:-$(ls build/demo/*.bag 2>/dev/null | head -1 || true)}
 if [ ! -f "$ws/devel/setup.bash" ]; then
@@ -101,10 +103,22 @@ to_onnx(StairNetV3(0.25, 256).eval(), 256, '$node_model', metadata(0.25, 256, 'r
     missing+=(--missing
       "node=scripts/bench_node_latency.py failed (see build/bench_node_launch.log)")
   fi
+
+  echo "bench: [5/5] node overhead and resident memory"
+  rm -f build/bench_node_resources.json
+  if ! (set +u && source "$ws/devel/setup.bash" &&
+        /usr/bin/python3 scripts/bench_node_resources.py --bag "$bag" --model "$node_model" \
+          --overhead-frames "${NODE_OVERHEAD_FRAMES:-100}" \
+          --memory-frames "${NODE_MEMORY_FRAMES:-5000}" \
+          --json build/bench_node_resources.json); then
+    log=build/bench_node_resources_launch.log
+    missing+=(--missing "node_resources=scripts/bench_node_resources.py failed (see $log)")
+  fi
 fi
 
 eval_note="stairnet_synth dataset --count 100 --seed 3"
 /usr/bin/python3 scripts/bench_report.py --google build/bench.json \
-  --forward build/bench_forward.json --node build/bench_node.json --eval build/bench_eval.json \
+  --forward build/bench_forward.json --node build/bench_node.json \
+  --node-resources build/bench_node_resources.json --eval build/bench_eval.json \
   --eval-note "$eval_note" --load-before "$load_before" "${missing[@]}"
 echo "bench: done in $(( $(date +%s) - started )) s; see bench/RESULTS.md"

@@ -17,6 +17,7 @@ first frames until the first StairModel (model loading, first allocations) are n
 """
 
 import argparse
+import contextlib
 import copy
 import json
 import os
@@ -31,6 +32,43 @@ def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+@contextlib.contextmanager
+def launched_node(name, model, log_path, startup_timeout):
+    """Starts a ROS master on a free port with `roslaunch stairnet_ros stairnet.launch` (the
+    node in its own manager, NAME_manager) and points this process's ROS environment at it;
+    stops both on exit. Shared with bench_node_resources.py."""
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1")
+    env.pop("ROS_IP", None)
+    os.environ.update({"ROS_MASTER_URI": env["ROS_MASTER_URI"], "ROS_HOSTNAME": "127.0.0.1"})
+    os.makedirs(os.path.dirname(os.path.abspath(log_path)), exist_ok=True)
+    log = open(log_path, "w")
+    launch_args = ["roslaunch", "-p", str(port), "stairnet_ros", "stairnet.launch",
+                   f"name:={name}", "output:=log"]
+    if model:
+        launch_args.append(f"model_path:={os.path.abspath(model)}")
+    launch = subprocess.Popen(launch_args, env=env, stdout=log, stderr=subprocess.STDOUT)
+    try:
+        deadline = time.time() + startup_timeout
+        while True:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=1).close()
+                break
+            except OSError:
+                if launch.poll() is not None or time.time() > deadline:
+                    raise SystemExit(f"bench_node: roslaunch did not start a master "
+                                     f"(see {log_path})")
+                time.sleep(0.2)
+        yield launch
+    finally:
+        launch.terminate()
+        try:
+            launch.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            launch.kill()
+        log.close()
 
 
 def load_bag(path):
@@ -175,36 +213,8 @@ def main(argv=None):
     if not os.path.exists(args.bag):
         raise SystemExit(f"bench_node_latency: no bag at {args.bag}")
 
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1")
-    env.pop("ROS_IP", None)
-    os.environ.update({"ROS_MASTER_URI": env["ROS_MASTER_URI"], "ROS_HOSTNAME": "127.0.0.1"})
-    os.makedirs(os.path.dirname(os.path.abspath(args.log)), exist_ok=True)
-    log = open(args.log, "w")
-    launch_args = ["roslaunch", "-p", str(port), "stairnet_ros", "stairnet.launch",
-                   f"name:={args.name}", "output:=log"]
-    if args.model:
-        launch_args.append(f"model_path:={os.path.abspath(args.model)}")
-    launch = subprocess.Popen(launch_args, env=env, stdout=log, stderr=subprocess.STDOUT)
-    try:
-        deadline = time.time() + args.startup_timeout
-        while True:
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=1).close()
-                break
-            except OSError:
-                if launch.poll() is not None or time.time() > deadline:
-                    raise SystemExit(f"bench_node_latency: roslaunch did not start a master "
-                                     f"(see {args.log})")
-                time.sleep(0.2)
+    with launched_node(args.name, args.model, args.log, args.startup_timeout):
         result = run(args)
-    finally:
-        launch.terminate()
-        try:
-            launch.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            launch.kill()
-        log.close()
     lat = result["latency_ms"]
     if lat:
         print(f"node: {result['models_measured']} stair models, latency median "

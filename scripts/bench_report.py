@@ -2,7 +2,8 @@
 """Writes bench/RESULTS.md, one combined JSON and the latency histogram from a `make bench` run.
 
     python3 scripts/bench_report.py --google build/bench.json --forward build/bench_forward.json
-        [--node build/bench_node.json] [--eval build/bench_eval.json]
+        [--node build/bench_node.json] [--node-resources build/bench_node_resources.json]
+        [--eval build/bench_eval.json]
         [--load-before "0.1 0.2 0.3"] [--out bench/RESULTS.md] [--json build/bench_results.json]
         [--histogram bench/latency_histogram.png]
 
@@ -239,6 +240,80 @@ def node_section(node, lines, results, missing):
     results["node"] = {k: v for k, v in node.items() if k != "latencies_ms"}
 
 
+def node_resources_section(resources, lines, results, missing):
+    lines += ["## e. Node overhead beyond the forward pass, and resident memory", ""]
+    if not resources or not resources["overhead"].get("overhead_ms"):
+        reason = missing.get("node_resources",
+                             missing.get("node", "no node overhead/memory results"))
+        lines += [f"Not measured: {reason}.", ""]
+        return
+    overhead, memory = resources["overhead"], resources["memory"]
+    width, height = resources["image_size"]
+    if missing.get("node_model"):
+        lines += [f"Model: {missing['node_model']}.", ""]
+    lines += [f"Overhead: {overhead['frames']} {width}×{height} frames of "
+              f"`{os.path.relpath(resources['bag'], REPO)}` sent one at a time (the next once "
+              f"every output of the previous one has arrived), outputs subscribed: "
+              f"{', '.join(f'`~{name}`' for name in resources['outputs'])}. Target (issue 5): "
+              f"≤ 5 ms beyond the forward pass.", "",
+              "| Per frame (ms) | median | p95 | max |", "|---|---:|---:|---:|"]
+    rows = [
+        ("overhead_ms", "**Overhead: StairModel received − input stamp − forward pass**"),
+        ("in_node_ms", "… in the node after the input arrives (letterbox, decoding, masks, "
+                       "clouds, 3D stair model, messages; `postprocess_ms`)"),
+        ("input_side_ms", "… input side: transport in, deserialization, sync, hand-over to the "
+                          "worker (`latency_ms` − forward − `postprocess_ms`)"),
+        ("output_side_ms", "… output side: publishing, transport out (received − "
+                           "`latency_ms`)"),
+        ("bench_publish_ms", "Not counted: this benchmark publishing one frame's messages "
+                             "(images, infos, IMU, tf; overlaps the node's work)"),
+        ("inference_ms", "Forward pass, not counted (`inference_ms`)"),
+        ("all_outputs_after_publish_ms", "Not counted: last output (the multi-MB tread cloud) "
+                                         "received by the Python subscriber − `latency_ms`"),
+    ]
+    for key, label in rows:
+        s = overhead.get(key) or {}
+        if s:
+            lines.append(f"| {label} | {s['median']:.2f} | {s['p95']:.2f} | {s['max']:.2f} |")
+    points = (overhead.get("riser_points") or {}).get("median", 0) + \
+        (overhead.get("tread_points") or {}).get("median", 0)
+    lines += ["", f"Per frame (median): {points:.0f} riser + tread points, "
+              f"{(overhead.get('lines') or {}).get('median', 0):.0f} stair lines; "
+              f"{overhead['lost']} frames lost. The node builds the markers and both clouds "
+              f"before it publishes the StairModel, so the overhead covers them; it is seen "
+              f"from outside the node and includes both loopback transports and the Python "
+              f"side: an upper bound of the node's own cost. Wall-clock times: with the load "
+              f"average above 2 on 2 cores they are inflated accordingly (compare the wall and "
+              f"CPU columns of the Google Benchmark table below).", ""]
+    slope = memory.get("slope_mb_per_1000_processed")
+    slope_sent = memory.get("slope_mb_per_1000_sent")
+    lines += [f"Resident memory (VmRSS of the nodelet manager holding the node, demo model): "
+              f"{memory['frames_sent']} frames sent at {memory['send_rate_hz']:.0f} frames/s "
+              f"(the latest-frame slot drops those the network cannot take), "
+              f"{memory['frames_processed']} processed through the network, "
+              f"{memory['seconds']:.0f} s. Target (issue 5): ≤ 400 MB, flat.", "",
+              "| Model loaded, no frame | Start (after the overhead run) | Peak (VmHWM) | End | "
+              "Slope per 1000 processed frames | Slope per 1000 frames sent |",
+              "|---:|---:|---:|---:|---:|---:|",
+              f"| {memory['rss_loaded_mb']:.0f} MB | {memory['rss_start_mb']:.0f} MB | "
+              f"{memory['rss_peak_mb']:.0f} MB | {memory['rss_end_mb']:.0f} MB | "
+              f"{'—' if slope is None else f'{slope:+.2f} MB'} | "
+              f"{'—' if slope_sent is None else f'{slope_sent:+.3f} MB'} |", "",
+              f"Slopes: least-squares line of the RSS samples (every 0.25 s) against the frame "
+              f"counts over the second half of the run (from frame "
+              f"{memory.get('processed_half', 0)} processed, RSS "
+              f"{memory.get('rss_half_mb', 0):.0f} MB): the first frames grow the allocator's "
+              f"arenas, the input queues and the cloud buffers to their working size once. "
+              f"`NODE_MEMORY_FRAMES=N make bench` sets the frames sent; a soak test with all "
+              f"10 000 through the network (20-50 min here): `scripts/bench_node_resources.py "
+              f"--flood-rate 3 --memory-frames 10000`.", ""]
+    results["node_resources"] = {
+        "overhead": overhead,
+        "memory": {k: v for k, v in memory.items() if k != "samples"},
+        "image_size": resources["image_size"], "bag": resources["bag"],
+    }
+
+
 def eval_section(evaluation, lines, results, missing):
     lines += ["## Paper metrics of the deployed pipeline (`stairnet_eval`)", ""]
     if not evaluation:
@@ -293,11 +368,13 @@ def main(argv=None):
     parser.add_argument("--google", required=True)
     parser.add_argument("--forward")
     parser.add_argument("--node")
+    parser.add_argument("--node-resources")
     parser.add_argument("--eval")
     parser.add_argument("--eval-note", default="")
     parser.add_argument("--load-before", default="")
     parser.add_argument("--missing", action="append", default=[],
-                        help="NAME=REASON for a part that could not run (node, eval)")
+                        help="NAME=REASON for a part that could not run (node, node_resources, "
+                        "eval)")
     parser.add_argument("--out", default=os.path.join(REPO, "bench", "RESULTS.md"))
     parser.add_argument("--json", default=os.path.join(REPO, "build", "bench_results.json"))
     parser.add_argument("--histogram", default=os.path.join(REPO, "bench",
@@ -307,6 +384,7 @@ def main(argv=None):
 
     medians = google_medians(load(args.google))
     forward, node, evaluation = load(args.forward), load(args.node), load(args.eval)
+    node_resources = load(args.node_resources)
     if evaluation is not None:
         evaluation["data_note"] = args.eval_note
     info = machine(args.load_before)
@@ -325,6 +403,7 @@ def main(argv=None):
     forward_section(forward, lines, results)
     surface_section(medians, lines, results)
     node_section(node, lines, results, missing)
+    node_resources_section(node_resources, lines, results, missing)
     eval_section(evaluation, lines, results, missing)
     other_benchmarks_section(medians, lines)
 

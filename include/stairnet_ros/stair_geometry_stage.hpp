@@ -4,13 +4,13 @@
 #include <mutex>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <diagnostic_updater/DiagnosticStatusWrapper.h>
 #include <ros/node_handle.h>
 #include <sensor_msgs/Imu.h>
 #include <std_msgs/Header.h>
 #include <tf2_ros/buffer.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <Eigen/Geometry>
 
 #include "stairnet/geometry/stair_model.hpp"
 #include "stairnet/geometry/stair_tracker.hpp"
@@ -69,8 +69,8 @@ class StairGeometryStage {
 
   // Estimates the stair of `detection` and fills the geometry fields of `model` (header.stamp
   // becomes the image's; header.frame_id the frame the geometry is in, and the lines' 3D
-  // endpoints are moved into it). Appends the "stair_geometry" markers to `markers` (may be null); fills
-  // `tracked` (may be null; returns whether it holds a tracked model to publish).
+  // endpoints are moved into it). Appends the "stair_geometry" markers to `markers` (may be null);
+  // fills `tracked` (may be null; returns whether it holds a tracked model to publish).
   bool process(const stairnet::Detection& detection,
                const stairnet::PinholeIntrinsics& depth_intrinsics, const cv::Size& color_size,
                const std_msgs::Header& camera_header, StairModel& model,

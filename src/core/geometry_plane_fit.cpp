@@ -279,8 +279,8 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
     threshold = static_cast<float>(std::clamp(
         params_.inlier_sigmas * kMadToSigma * static_cast<double>(residuals_[median_index]),
-        params_.min_inlier_distance, std::max(params_.min_inlier_distance,
-                                              params_.max_inlier_distance)));
+        params_.min_inlier_distance,
+        std::max(params_.min_inlier_distance, params_.max_inlier_distance)));
     return [normal_f, offset_f, limit = threshold](const Eigen::Vector3f& p) {
       return std::abs(normal_f.dot(p) + offset_f) <= limit;
     };

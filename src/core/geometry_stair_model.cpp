@@ -588,10 +588,9 @@ struct StairModelEstimator::Impl {
       const Surface& riser = risers[r];
       if (riser_used[r] || !riser.high_edge.valid) continue;
       const bool top_cut = !riser.high_edge.real();
-      if (top_cut &&
-          !(riser.low_edge.real() && std::isfinite(typical_height) &&
-            riser.high_edge.value - riser.low_edge.value >=
-                typical_height - std::max(kCutRiserTolerance, 0.1 * typical_height))) {
+      if (top_cut && !(riser.low_edge.real() && std::isfinite(typical_height) &&
+                       riser.high_edge.value - riser.low_edge.value >=
+                           typical_height - std::max(kCutRiserTolerance, 0.1 * typical_height))) {
         continue;
       }
       StepBuild step;

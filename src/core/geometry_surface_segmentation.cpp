@@ -138,7 +138,8 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
   component_fill_.assign(component_start_.begin(), component_start_.end() - 1);
   for (int r = 0; r < run_count; ++r) {
     const Run& run = runs_[static_cast<std::size_t>(r)];
-    int& fill = component_fill_[static_cast<std::size_t>(component_of_[static_cast<std::size_t>(r)])];
+    int& fill =
+        component_fill_[static_cast<std::size_t>(component_of_[static_cast<std::size_t>(r)])];
     std::copy_n(sorted_.begin() + run.begin, run.count, order_.begin() + fill);
     fill += run.count;
   }
@@ -154,7 +155,8 @@ bool SurfaceSegmenter::dominantNormal(const SurfacePoints& points, SurfaceClass 
     if (count >= params.min_points) sizes.emplace_back(count, label);
   }
   std::sort(sizes.begin(), sizes.end(), std::greater<>());
-  if (static_cast<int>(sizes.size()) > max_components) sizes.resize(static_cast<std::size_t>(max_components));
+  if (static_cast<int>(sizes.size()) > max_components)
+    sizes.resize(static_cast<std::size_t>(max_components));
   NormalPrior prior;
   prior.direction = up;
   prior.max_angle_rad = params.max_tilt_rad;
@@ -262,15 +264,13 @@ void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass sur
   // together (distant treads of a descending flight) or that Otsu's single cut could not
   // separate (a row of risers above the camera): split anyway. Pieces of one surface cut apart
   // here are merged again by position later.
-  const double distance_sq = fragment.fit.valid
-                                 ? (fragment.fit.centroid - params.camera_centre).squaredNorm()
-                                 : 0.0;
-  const bool too_rough =
-      fragment.fit.valid && fragment.fit.residual_rms > params.max_residual_rms +
-                                                            params.max_residual_rms_per_m2 *
-                                                                distance_sq;
-  if (can_split && (!fragment.fit.valid || fragment.inlierRatio() < params.min_single_ratio ||
-                    too_rough)) {
+  const double distance_sq =
+      fragment.fit.valid ? (fragment.fit.centroid - params.camera_centre).squaredNorm() : 0.0;
+  const bool too_rough = fragment.fit.valid &&
+                         fragment.fit.residual_rms >
+                             params.max_residual_rms + params.max_residual_rms_per_m2 * distance_sq;
+  if (can_split &&
+      (!fragment.fit.valid || fragment.inlierRatio() < params.min_single_ratio || too_rough)) {
     split_here();
     return;
   }

@@ -38,8 +38,8 @@ std_msgs::ColorRGBA color(float r, float g, float b, float a) {
 geometry_msgs::TransformStamped lookupWithin(const tf2_ros::Buffer& tf, const std::string& target,
                                              const std::string& source, const ros::Time& stamp,
                                              double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(std::max(0.0, timeout_s));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s));
   while (!tf.canTransform(target, source, stamp) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -84,11 +84,12 @@ StairGeometryParams readStairGeometryParams(const ros::NodeHandle& nh) {
   nh.param("min_surface_pixels", p.model.min_surface_pixels, p.model.min_surface_pixels);
   nh.param("track_timeout", p.tracker.timeout_s, p.tracker.timeout_s);
   nh.param("track_min_hits", p.tracker.min_hits, p.tracker.min_hits);
-  if (!(p.model.min_rise > 0.0 && p.model.min_rise < p.model.max_rise &&
-        p.model.min_run > 0.0 && p.model.min_run < p.model.max_run)) {
-    ROS_WARN("stair geometry: rise/run limits [%g, %g] / [%g, %g] m are not valid ranges; "
-             "using the defaults",
-             p.model.min_rise, p.model.max_rise, p.model.min_run, p.model.max_run);
+  if (!(p.model.min_rise > 0.0 && p.model.min_rise < p.model.max_rise && p.model.min_run > 0.0 &&
+        p.model.min_run < p.model.max_run)) {
+    ROS_WARN(
+        "stair geometry: rise/run limits [%g, %g] / [%g, %g] m are not valid ranges; "
+        "using the defaults",
+        p.model.min_rise, p.model.max_rise, p.model.min_run, p.model.max_run);
     const stairnet::StairModelParams defaults;
     p.model.min_rise = defaults.min_rise;
     p.model.max_rise = defaults.max_rise;
@@ -129,33 +130,32 @@ FrameGeometry StairGeometryStage::frameGeometry(const std_msgs::Header& camera_h
   std::string problem;
   if (tf_) {
     try {
-      const geometry_msgs::TransformStamped t = lookupWithin(
-          *tf_, params_.target_frame, camera_header.frame_id, camera_header.stamp,
-          params_.tf_timeout);
+      const geometry_msgs::TransformStamped t =
+          lookupWithin(*tf_, params_.target_frame, camera_header.frame_id, camera_header.stamp,
+                       params_.tf_timeout);
       geometry.frame_id = params_.target_frame;
       geometry.target_from_camera = tf2::transformToEigen(t);
       geometry.gravity = -Eigen::Vector3d::UnitZ();
       geometry.source = GravitySource::kTf;
     } catch (const tf2::TransformException& error) {
-      problem = "no tf " + params_.target_frame + " <- " + camera_header.frame_id + ": " +
-                error.what();
+      problem =
+          "no tf " + params_.target_frame + " <- " + camera_header.frame_id + ": " + error.what();
     }
   } else {
     problem = "tf disabled";
   }
   if (geometry.source == GravitySource::kNone) {
     std::lock_guard<std::mutex> lock(imu_mutex_);
-    const bool fresh = have_imu_ &&
-                       std::abs((camera_header.stamp - imu_stamp_).toSec()) <= params_.imu_max_age;
+    const bool fresh =
+        have_imu_ && std::abs((camera_header.stamp - imu_stamp_).toSec()) <= params_.imu_max_age;
     if (fresh) {
       // The accelerometer reads the reaction to gravity: up. Its frame's rotation to the camera
       // from tf when there is one, else the D435i's IMU frames share the optical orientation.
       Eigen::Matrix3d camera_from_imu = Eigen::Matrix3d::Identity();
       if (tf_ && imu_frame_ != camera_header.frame_id) {
         try {
-          camera_from_imu = tf2::transformToEigen(
-                                tf_->lookupTransform(camera_header.frame_id, imu_frame_,
-                                                     ros::Time(0)))
+          camera_from_imu = tf2::transformToEigen(tf_->lookupTransform(camera_header.frame_id,
+                                                                       imu_frame_, ros::Time(0)))
                                 .linear();
         } catch (const tf2::TransformException&) {
         }
@@ -198,7 +198,8 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   }
   fillGeometryFields(estimate_, model);
   model.detected = model.detected || estimate_.detected;
-  if (estimate_.detected) model.confidence = std::max(model.confidence, toFloat(estimate_.confidence));
+  if (estimate_.detected)
+    model.confidence = std::max(model.confidence, toFloat(estimate_.confidence));
 
   std_msgs::Header geometry_header = camera_header;
   geometry_header.frame_id = geometry.frame_id;
@@ -208,9 +209,9 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   std::string tracking_problem;
   if (params_.track && tracked && geometry.source == GravitySource::kTf && tf_) {
     try {
-      const Eigen::Isometry3d fixed_from_target = tf2::transformToEigen(
-          lookupWithin(*tf_, params_.fixed_frame, params_.target_frame, camera_header.stamp,
-                       params_.tf_timeout));
+      const Eigen::Isometry3d fixed_from_target =
+          tf2::transformToEigen(lookupWithin(*tf_, params_.fixed_frame, params_.target_frame,
+                                             camera_header.stamp, params_.tf_timeout));
       const stairnet::StairEstimate in_fixed = transformEstimate(estimate_, fixed_from_target);
       const Eigen::Vector3d robot = fixed_from_target.translation();
       last_track_id_ = tracker_.update(in_fixed, camera_header.stamp.toSec(), robot);
@@ -230,8 +231,8 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
       if (markers) appendGeometryMarkers(tracked_, fixed_header, 10, true, *markers);
       have_tracked = true;  // publish "nothing tracked" too, so subscribers see the loss
     } catch (const tf2::TransformException& error) {
-      tracking_problem = "no tf " + params_.fixed_frame + " <- " + params_.target_frame + ": " +
-                         error.what();
+      tracking_problem =
+          "no tf " + params_.fixed_frame + " <- " + params_.target_frame + ": " + error.what();
     }
   } else if (params_.track && tracked) {
     tracking_problem = "tracking needs tf " + params_.fixed_frame + " <- " + params_.target_frame;
@@ -259,8 +260,8 @@ void StairGeometryStage::diagnose(diagnostic_updater::DiagnosticStatusWrapper& s
   } else if (!tracking_problem_.empty()) {
     status.summary(DiagnosticStatus::WARN, tracking_problem_);
   } else {
-    status.summary(DiagnosticStatus::OK, std::string("gravity from ") +
-                                             gravitySourceName(last_source_));
+    status.summary(DiagnosticStatus::OK,
+                   std::string("gravity from ") + gravitySourceName(last_source_));
   }
   status.add("gravity source", gravitySourceName(last_source_));
   status.add("target frame", params_.target_frame);
@@ -349,7 +350,8 @@ void appendGeometryMarkers(const stairnet::StairEstimate& e, const std_msgs::Hea
       nosings.points.push_back(toPoint(s.nosing_end));
       // The tread from its nosing back by its run (or as far as it was seen).
       double depth = std::isfinite(s.run) ? s.run : s.visible_depth;
-      if (!std::isfinite(depth) || depth <= 0.0) depth = std::isfinite(e.mean_run) ? e.mean_run : 0.25;
+      if (!std::isfinite(depth) || depth <= 0.0)
+        depth = std::isfinite(e.mean_run) ? e.mean_run : 0.25;
       const Eigen::Vector3d a = s.nosing_start, b = s.nosing_end;
       const Eigen::Vector3d c = b + depth * climb, d = a + depth * climb;
       for (const Eigen::Vector3d& p : {a, b, c, a, c, d}) treads.points.push_back(toPoint(p));

@@ -210,9 +210,9 @@ void StairNetNodelet::advertiseOutputs() {
 
 bool StairNetNodelet::anyOutputSubscribed() const {
   return model_pub_.getNumSubscribers() > 0 || tracked_pub_.getNumSubscribers() > 0 ||
-         markers_pub_.getNumSubscribers() > 0 ||
-         riser_pub_.getNumSubscribers() > 0 || tread_pub_.getNumSubscribers() > 0 ||
-         debug_pub_.getNumSubscribers() > 0 || depth_estimate_pub_.getNumSubscribers() > 0;
+         markers_pub_.getNumSubscribers() > 0 || riser_pub_.getNumSubscribers() > 0 ||
+         tread_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0 ||
+         depth_estimate_pub_.getNumSubscribers() > 0;
 }
 
 void StairNetNodelet::connectCb() {
@@ -534,8 +534,8 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   boost::shared_ptr<StairModel> tracked;
   if (with_depth && geometry_) {
     tracked = boost::make_shared<StairModel>();
-    if (!geometry_->process(detection_, frame.depth_intrinsics, input.image.size(), header,
-                            *model, markers.get(), tracked.get())) {
+    if (!geometry_->process(detection_, frame.depth_intrinsics, input.image.size(), header, *model,
+                            markers.get(), tracked.get())) {
       tracked.reset();
     }
     const double geometry_ms = node_clock.lap();

@@ -51,9 +51,8 @@ SequenceRun runSequence(std::uint64_t seed, synth::DirectionChoice direction, in
   run.odom_from_stair = odom_from_stair;
   for (int i = 0; i < frames; ++i) {
     const double stamp = i / rate;
-    generator.render(plan.scene, trajectory.stairFromBase(stamp) * base_from_color,
-                     odom_from_stair, synth::deriveSeed(seed, static_cast<std::uint64_t>(i), 13),
-                     frame);
+    generator.render(plan.scene, trajectory.stairFromBase(stamp) * base_from_color, odom_from_stair,
+                     synth::deriveSeed(seed, static_cast<std::uint64_t>(i), 13), frame);
     cloud_builder.build(frame.class_mask, frame.depth_mm, frame.view.intrinsics, cv::Mat(),
                         ColorOrder::kBGR, clouds);
     const Eigen::Isometry3d odom_from_base = trajectory.odomFromBase(stamp);
@@ -98,9 +97,9 @@ double rmsError(const std::vector<double>& values, double truth) {
   return count > 0 ? std::sqrt(sum / count) : NAN;
 }
 
-void expectSteadyTrack(const SequenceRun& run) {
+void expectSteadyTrack(const SequenceRun& run, std::size_t min_tracked_frames) {
   // (From afar the walk starts with a single visible step: no run, no track yet.)
-  ASSERT_GE(run.tracked_rise.size(), 8u);
+  ASSERT_GE(run.tracked_rise.size(), min_tracked_frames);
   // One stair, one id; a frame whose steps do not fit the track's lattice (a step cut by the
   // image border) is left out (id 0), and there are few of those.
   const std::uint32_t id = run.last_tracked.stair_id;
@@ -133,7 +132,7 @@ void expectSteadyTrack(const SequenceRun& run) {
 
 TEST(TrackingSequence, AscendingWalkIsSteadyWithOneId) {
   const SequenceRun run = runSequence(7, synth::DirectionChoice::kAscending, 32, 4.0);
-  expectSteadyTrack(run);
+  expectSteadyTrack(run, 8);
   EXPECT_EQ(run.last_tracked.direction, StairDirection::kAscending);
 }
 
@@ -143,7 +142,9 @@ TEST(TrackingSequence, DescendingWalkIsSteadyWithOneId) {
   StairTrackerParams params;
   params.timeout_s = 4.0;
   const SequenceRun run = runSequence(8, synth::DirectionChoice::kDescending, 32, 4.0, params);
-  expectSteadyTrack(run);
+  // Frames that see one nosing and a far tread cut by the image top are single steps (the cut
+  // tread's nosing is out of view), so a few more frames than ascending go untracked.
+  expectSteadyTrack(run, 7);
   EXPECT_EQ(run.last_tracked.direction, StairDirection::kDescending);
 }
 

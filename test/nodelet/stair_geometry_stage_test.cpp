@@ -5,8 +5,8 @@
 #include <set>
 
 #include <gtest/gtest.h>
-#include <boost/make_shared.hpp>
 #include <tf2_eigen/tf2_eigen.h>
+#include <boost/make_shared.hpp>
 
 #include "geometry_test_stairs.hpp"
 

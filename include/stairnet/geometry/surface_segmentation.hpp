@@ -102,6 +102,8 @@ class SurfaceSegmenter {
 
   // Point indices of all fragments (each fragment is a slice); valid until the next segment().
   const std::vector<int>& order() const { return order_; }
+  // After labelComponents: component c's points are order()[starts[c], starts[c + 1]).
+  const std::vector<int>& componentStarts() const { return component_start_; }
   const int* indicesOf(const SurfaceFragment& fragment) const {
     return order_.data() + fragment.begin;
   }
@@ -119,8 +121,8 @@ class SurfaceSegmenter {
   std::vector<int> sorted_;  // point indices in raster order
   std::vector<Run> runs_;
   std::vector<int> row_first_run_;  // first run of each grid row, -1 = none
-  std::vector<int> parent_;        // per run
-  std::vector<int> component_of_;  // per run
+  std::vector<int> parent_;         // per run
+  std::vector<int> component_of_;   // per run
   std::vector<int> component_start_;
   std::vector<int> component_fill_;
   std::vector<int> order_;

@@ -40,14 +40,15 @@ struct Options {
 };
 
 void usage() {
-  std::cerr << "usage: stairnet_stair_eval [--scenes N] [--seed S] [--model FILE.onnx] [--device D]\n"
-               "                           [--stride K] [--gt-lines] [--json OUT] [--verbose]\n"
-               "  --scenes N   generated scenes (default 200)\n"
-               "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
-               "  --model F    also evaluate the network's masks and lines (skipped if F is absent)\n"
-               "  --stride K   cloud pixel stride (default 1)\n"
-               "  --gt-lines   give the ground-truth nosing lines to the geometry in the mask run\n"
-               "  --json OUT   write the rows as JSON\n";
+  std::cerr
+      << "usage: stairnet_stair_eval [--scenes N] [--seed S] [--model FILE.onnx] [--device D]\n"
+         "                           [--stride K] [--gt-lines] [--json OUT] [--verbose]\n"
+         "  --scenes N   generated scenes (default 200)\n"
+         "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
+         "  --model F    also evaluate the network's masks and lines (skipped if F is absent)\n"
+         "  --stride K   cloud pixel stride (default 1)\n"
+         "  --gt-lines   give the ground-truth nosing lines to the geometry in the mask run\n"
+         "  --json OUT   write the rows as JSON\n";
 }
 
 Options parse(int argc, char** argv) {
@@ -116,7 +117,8 @@ Truth groundTruth(const synth::SyntheticFrame& frame, int min_pixels) {
     }
   }
   for (int k = 1; k <= steps; ++k) {
-    if (nosing_seen[static_cast<std::size_t>(k)] && pixels[static_cast<std::size_t>(k)] >= min_pixels) {
+    if (nosing_seen[static_cast<std::size_t>(k)] &&
+        pixels[static_cast<std::size_t>(k)] >= min_pixels) {
       ++truth.visible_steps;
     }
   }
@@ -133,8 +135,8 @@ eval::FrameResult compare(const synth::SyntheticFrame& frame, const Truth& truth
   r.detected = estimate.detected;
   r.steps = estimate.step_count;
   r.geometry_ms = geometry_ms;
-  r.direction_right = estimate.direction == (r.gt_ascending ? StairDirection::kAscending
-                                                            : StairDirection::kDescending);
+  r.direction_right = estimate.direction ==
+                      (r.gt_ascending ? StairDirection::kAscending : StairDirection::kDescending);
   r.rise_error = std::abs(estimate.mean_rise - shape.rise);
   r.run_error = std::abs(estimate.mean_run - shape.run);
   r.width_error = std::abs(estimate.width - shape.width);
@@ -164,11 +166,11 @@ void printRows(const std::string& title, const std::vector<eval::FrameResult>& f
   // Detection rate: frames with at least two visible steps (one lone surface is no stair);
   // count exact among those; errors and direction over the detected frames.
   std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %6s | %-6s %-6s | %5s\n",
-              "distance", "frames", ">=2vis", "detect", "rise mm", "run mm", "width mm",
-              "count", "dir", "nosing", "yaw", "ms");
-  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %6s | %-6s %-6s | %5s\n", "",
-              "", "steps", "%", "med / p95", "med / p95", "med / p95", "exact%", "right%",
-              "med mm", "med deg", "mean");
+              "distance", "frames", ">=2vis", "detect", "rise mm", "run mm", "width mm", "count",
+              "dir", "nosing", "yaw", "ms");
+  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %6s | %-6s %-6s | %5s\n", "", "",
+              "steps", "%", "med / p95", "med / p95", "med / p95", "exact%", "right%", "med mm",
+              "med deg", "mean");
   const auto percent = [](int a, int b) { return b > 0 ? 100.0 * a / b : NAN; };
   for (const eval::Row& row : rows) {
     std::printf(
@@ -191,7 +193,8 @@ bool checkTargets(const eval::Row& row, bool network) {
   std::printf("targets 0.5-3 m: rise/run median <= %.0f mm%s", 1e3 * rise_median,
               network ? "" : ", 95th <= 15 mm");
   if (network) {
-    const double count = row.multi_step > 0 ? static_cast<double>(row.count_exact) / row.multi_step : 0;
+    const double count =
+        row.multi_step > 0 ? static_cast<double>(row.count_exact) / row.multi_step : 0;
     const double direction =
         row.detected > 0 ? static_cast<double>(row.direction_right) / row.detected : 0;
     pass = pass && count >= 0.90 && direction >= 0.98;
@@ -221,10 +224,11 @@ void writeJson(std::ostream& out, const std::string& name, const std::vector<eva
         << ", \"multi_step_frames\": " << r.multi_step
         << ", \"detected_multi_step\": " << r.detected_multi
         << ", \"step_count_exact\": " << r.count_exact
-        << ", \"direction_right\": " << r.direction_right << ", \"rise_error_m\": "
-        << summary(r.rise) << ", \"run_error_m\": " << summary(r.run)
-        << ", \"width_error_m\": " << summary(r.width) << ", \"nosing_error_m\": "
-        << summary(r.nosing) << ", \"yaw_error_deg\": " << summary(r.yaw)
+        << ", \"direction_right\": " << r.direction_right
+        << ", \"rise_error_m\": " << summary(r.rise) << ", \"run_error_m\": " << summary(r.run)
+        << ", \"width_error_m\": " << summary(r.width)
+        << ", \"nosing_error_m\": " << summary(r.nosing)
+        << ", \"yaw_error_deg\": " << summary(r.yaw)
         << ", \"mean_geometry_ms\": " << number(r.mean_geometry_ms) << "}"
         << (i + 1 < rows.size() ? "," : "") << "\n";
   }
@@ -236,12 +240,12 @@ void dumpScene(const synth::SyntheticFrame& frame, const Truth& truth, const Sta
                const StairModelEstimator& estimator) {
   const StairModelDebug& debug = estimator.debug();
   const synth::StairShape& shape = frame.geometry.shape;
-  std::printf("truth: %d steps rise %.4f run %.4f width %.3f nosing %.3f %s, camera h %.2f pitch "
-              "%.1f yaw %.1f, visible %d\n",
-              shape.step_count, shape.rise, shape.run, shape.width, shape.nosing,
-              shape.side_walls ? "walls" : "open", frame.parameters.camera.height,
-              frame.parameters.camera.pitch_deg, frame.parameters.camera.yaw_deg,
-              truth.visible_steps);
+  std::printf(
+      "truth: %d steps rise %.4f run %.4f width %.3f nosing %.3f %s, camera h %.2f pitch "
+      "%.1f yaw %.1f, visible %d\n",
+      shape.step_count, shape.rise, shape.run, shape.width, shape.nosing,
+      shape.side_walls ? "walls" : "open", frame.parameters.camera.height,
+      frame.parameters.camera.pitch_deg, frame.parameters.camera.yaw_deg, truth.visible_steps);
   // Pixels with depth per true step and class (what the geometry had to work with).
   std::vector<int> tread_pixels(32, 0), riser_pixels(32, 0);
   for (int v = 0; v < frame.step_mask.rows; ++v) {
@@ -316,10 +320,11 @@ void dumpScene(const synth::SyntheticFrame& frame, const Truth& truth, const Sta
   for (const StairStepEstimate& s : e.steps) {
     const Eigen::Vector3d a = truth.stair_from_world * s.nosing_start;
     const Eigen::Vector3d b = truth.stair_from_world * s.nosing_end;
-    std::printf("  step %d rise %.4f run %.4f width %.4f | nosing x %.4f z %.4f y %.3f..%.3f | "
-                "tread %d riser %d line %d\n",
-                s.index, s.rise, s.run, s.width, 0.5 * (a.x() + b.x()), 0.5 * (a.z() + b.z()),
-                a.y(), b.y(), s.tread_point_count, s.riser_point_count, s.nosing_from_line);
+    std::printf(
+        "  step %d rise %.4f run %.4f width %.4f | nosing x %.4f z %.4f y %.3f..%.3f | "
+        "tread %d riser %d line %d\n",
+        s.index, s.rise, s.run, s.width, 0.5 * (a.x() + b.x()), 0.5 * (a.z() + b.z()), a.y(), b.y(),
+        s.tread_point_count, s.riser_point_count, s.nosing_from_line);
   }
 }
 

@@ -1,0 +1,105 @@
+// Step counts on generated D435i-like frames (ground-truth masks, the generator's noisy and
+// speckled depth): the estimator counts the steps whose nosing is in view, as the accuracy
+// evaluation (stairnet_stair_eval) does. Each scene is one that an earlier version miscounted.
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/surface_cloud.hpp"
+#include "stairnet/synth/frame_generator.hpp"
+#include "stairnet/synth/seeded_random.hpp"
+
+namespace stairnet {
+namespace {
+
+struct Counted {
+  int visible = 0;  // ground truth
+  StairEstimate estimate;
+  double true_rise = 0.0;
+};
+
+// Ground truth as the evaluator defines it: a step is visible when a piece of its nosing line
+// is in the image and its surfaces cover min_pixels pixels with depth.
+int visibleSteps(const synth::SyntheticFrame& frame, int min_pixels) {
+  const int steps = frame.geometry.shape.step_count;
+  std::vector<int> pixels(static_cast<std::size_t>(steps) + 1, 0);
+  for (int v = 0; v < frame.step_mask.rows; ++v) {
+    for (int u = 0; u < frame.step_mask.cols; ++u) {
+      const int step = frame.step_mask.at<std::uint8_t>(v, u);
+      if (step > 0 && step <= steps && frame.depth_mm.at<std::uint16_t>(v, u) > 0) {
+        ++pixels[static_cast<std::size_t>(step)];
+      }
+    }
+  }
+  std::vector<bool> nosing(static_cast<std::size_t>(steps) + 1, false);
+  for (const synth::GroundTruthLine& line : frame.lines) {
+    if (line.line.type == LineType::kConvex && line.step >= 1 && line.step <= steps) {
+      nosing[static_cast<std::size_t>(line.step)] = true;
+    }
+  }
+  int visible = 0;
+  for (int k = 1; k <= steps; ++k) {
+    visible +=
+        nosing[static_cast<std::size_t>(k)] && pixels[static_cast<std::size_t>(k)] >= min_pixels;
+  }
+  return visible;
+}
+
+// Scene `index` of the evaluator's default scene set (--seed 1).
+Counted countScene(int index) {
+  const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
+  synth::FrameGenerator generator;
+  synth::SyntheticFrame frame;
+  generator.generate(synth::deriveSeed(1, static_cast<std::uint64_t>(index)), intrinsics, frame);
+  CloudParams cloud_params;
+  cloud_params.with_color = false;
+  SurfaceClouds clouds;
+  SurfaceCloudBuilder(cloud_params)
+      .build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR, clouds);
+  StairObservation observation;
+  observation.clouds = &clouds;
+  observation.intrinsics = intrinsics;
+  observation.target_from_camera = frame.world_from_camera;
+  StairModelEstimator estimator;
+  Counted counted;
+  estimator.estimate(observation, counted.estimate);
+  counted.visible = visibleSteps(frame, estimator.params().min_surface_pixels);
+  counted.true_rise = frame.geometry.shape.rise;
+  return counted;
+}
+
+TEST(StepCount, RiserCutByTheImageTopStillCounts) {
+  // Ascending, the top visible riser's nosing lies on the image border (scene 59).
+  const Counted c = countScene(59);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_GE(c.visible, 3);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  // Its height is inferred, not measured: the mean rise stays exact.
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.003);
+  EXPECT_FALSE(std::isfinite(c.estimate.steps.back().rise));
+}
+
+TEST(StepCount, TreadWithItsNosingBelowTheImageIsNoStep) {
+  // Ascending from 0.65 m: the nearest tread's front edge is below the image (scene 30).
+  const Counted c = countScene(30);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.005);
+}
+
+TEST(StepCount, SpeckledDepthKeepsTheTreads) {
+  // Descending; the far treads' depth is speckled with dropouts (scene 84): without bridging
+  // the holes no tread is one surface and nothing is found.
+  const Counted c = countScene(84);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_EQ(c.estimate.direction, StairDirection::kDescending);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.005);
+}
+
+}  // namespace
+}  // namespace stairnet
