@@ -19,6 +19,8 @@ constexpr double kLimitSlack = 0.005;
 // A riser cut by the image border counts as a step when it shows at least its typical height
 // less this (metres) or 10 % of it.
 constexpr double kCutRiserTolerance = 0.01;
+// Points within this of a lateral edge (metres) decide whether the image border cut it.
+constexpr double kLateralBorderBand = 0.05;
 
 // Smallest positive column step between consecutive points of one row: the cloud's stride.
 int detectStride(const SurfaceClouds& clouds) {
@@ -260,8 +262,11 @@ struct StairModelEstimator::Impl {
   }
 
   // An edge is the image border when more than a quarter of the points near it touch the border.
-  bool atBorder(const std::vector<float>& values, const Edge& edge, bool lower) const {
-    const double reach = std::max(0.01, 3.0 * edge.stddev);
+  // Lateral edges use a wider band and a lower share: the side borders cut a tread along a line
+  // that perspective slants in the stair frame, so only the band's far corner touches them.
+  bool atBorder(const std::vector<float>& values, const Edge& edge, bool lower,
+                double min_reach = 0.01, int share_divisor = 4) const {
+    const double reach = std::max(min_reach, 3.0 * edge.stddev);
     int near = 0, border = 0;
     for (std::size_t i = 0; i < values.size(); ++i) {
       const double v = values[i];
@@ -269,7 +274,7 @@ struct StairModelEstimator::Impl {
       ++near;
       border += self.on_border_[i];
     }
-    return near > 0 && border * 4 > near;
+    return near > 0 && border * share_divisor > near;
   }
 
   Surface measure(const SurfacePoints& points, const int* indices, int count,
@@ -311,8 +316,8 @@ struct StairModelEstimator::Impl {
     add_footprint(s.left_edge, false);
     s.low_edge.at_border = atBorder(self.along_, s.low_edge, true);
     s.high_edge.at_border = atBorder(self.along_, s.high_edge, false);
-    s.right_edge.at_border = atBorder(self.lateral_, s.right_edge, true);
-    s.left_edge.at_border = atBorder(self.lateral_, s.left_edge, false);
+    s.right_edge.at_border = atBorder(self.lateral_, s.right_edge, true, kLateralBorderBand, 10);
+    s.left_edge.at_border = atBorder(self.lateral_, s.left_edge, false, kLateralBorderBand, 10);
     return s;
   }
 

@@ -102,6 +102,58 @@ TEST_F(StairGeometryStageTest, TargetFrameFromTfAndTrackedInOdom) {
   EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::OK) << status.message;
 }
 
+TEST_F(StairGeometryStageTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
+  // The stair stands at odom's origin; the robot walks towards it (and a little sideways), its
+  // camera fixed on base_link. Each frame is rendered from the camera's pose in odom.
+  const stairnet::test::TestStair stair;
+  const stairnet::PinholeIntrinsics intrinsics = stairnet::test::testIntrinsics();
+  const Eigen::Vector3d look(2.1, 0.0, -0.83);  // camera 0.83 m up, looking ahead and down
+  const Eigen::Isometry3d base_from_camera =
+      stairnet::test::cameraLookingAt(Eigen::Vector3d(0.0, 0.0, 0.83), look);
+  auto tf = std::make_shared<tf2_ros::Buffer>();
+  tf->setTransform(transform(base_from_camera, "base_link", "camera_color_optical_frame"), "test",
+                   true);
+  StairGeometryStage stage(StairGeometryParams(), tf);
+
+  std::set<std::uint32_t> ids;
+  int tracked_frames = 0;
+  constexpr int kFrames = 8;
+  for (int frame = 0; frame < kFrames; ++frame) {
+    const Eigen::Vector3d base_in_odom(-1.5 + 0.05 * frame, 0.02 * frame, 0.0);
+    const Eigen::Isometry3d odom_from_base(Eigen::Translation3d(base_in_odom));
+    const std_msgs::Header header = cameraHeader(200.0 + 0.1 * frame);
+    geometry_msgs::TransformStamped odom_tf = transform(odom_from_base, "odom", "base_link");
+    odom_tf.header.stamp = header.stamp;
+    tf->setTransform(odom_tf, "test", false);
+
+    stairnet::test::RenderedStair rendered;
+    stairnet::test::renderTestStair(stair, odom_from_base * base_from_camera, intrinsics, rendered);
+    stairnet::Detection detection;
+    stairnet::test::buildTestClouds(rendered, intrinsics, 1, detection.clouds);
+    StairModel model, tracked;
+    ASSERT_TRUE(
+        stage.process(detection, intrinsics, intrinsics.size(), header, model, nullptr, &tracked));
+    ASSERT_TRUE(model.detected) << "frame " << frame;
+    EXPECT_EQ(model.header.frame_id, "base_link");
+    // Per frame in base_link: the first nosing is as far ahead as the robot is from it.
+    EXPECT_NEAR(model.distance_to_first_step, -base_in_odom.x(), 0.01) << "frame " << frame;
+    EXPECT_EQ(tracked.header.frame_id, "odom");
+    EXPECT_EQ(tracked.header.stamp, header.stamp);
+    if (!tracked.detected) continue;
+    ++tracked_frames;
+    ids.insert(tracked.stair_id);
+    // Tracked in odom: the stair stays where it is while the robot moves.
+    EXPECT_NEAR(tracked.stair_pose.position.x, 0.0, 0.01) << "frame " << frame;
+    EXPECT_NEAR(tracked.stair_pose.position.y, 0.0, 0.01) << "frame " << frame;
+    EXPECT_NEAR(tracked.mean_rise, stair.rise, 0.003) << "frame " << frame;
+    EXPECT_NEAR(tracked.mean_run, stair.run, 0.003) << "frame " << frame;
+  }
+  // Published from the second detection on (track_min_hits 2), always as the same stair.
+  EXPECT_EQ(tracked_frames, kFrames - 1);
+  ASSERT_EQ(ids.size(), 1u);
+  EXPECT_NE(*ids.begin(), 0u);
+}
+
 TEST_F(StairGeometryStageTest, GravityFromTheImuWithoutTf) {
   const Scene scene;
   StairGeometryStage stage(StairGeometryParams(), nullptr);
