@@ -195,9 +195,12 @@ def main():
         geometry = observer.geometry
     summary = summarize(values, models)
     summary += summarize_geometry(models, tracked, geometry, args.sequence)
+    write_geometry_table(models, tracked, os.path.join(args.out, "stair_geometry.csv"))
     written = write_frames(models, debug_images, args.out, args.frames)
     summary.append("annotated frames: %s" % (", ".join(written) or "none"))
     summary.append("RViz screenshot: %s" % (shot if took_shot else "none"))
+    summary.append("per-frame geometry table: %s" % os.path.join(args.out,
+                                                                 "stair_geometry.csv"))
     text = "\n".join(summary)
     print(text)
     with open(os.path.join(args.out, "summary.txt"), "w") as handle:
@@ -287,6 +290,8 @@ def summarize_geometry(models, tracked, geometry, sequence_dir):
     changes = [abs(b.mean_rise - a.mean_rise) for a, b in zip(detected, detected[1:])
                if a.stair_id == b.stair_id and finite(a.mean_rise) and finite(b.mean_rise)]
     rises = [t.mean_rise for t in detected if finite(t.mean_rise)]
+    switches = sum(1 for a, b in zip(detected, detected[1:]) if a.stair_id != b.stair_id)
+    out.append("published stair id changed %d times (one stair in the bag)" % switches)
     if changes:
         worst = max(changes)
         out.append("tracked rise frame to frame: max change %.1f mm, median %.2f mm over %d "
@@ -295,6 +300,21 @@ def summarize_geometry(models, tracked, geometry, sequence_dir):
                        (max(rises) - min(rises)) * 1e3, min(rises), max(rises),
                        "meets" if worst < 0.01 else "MISSES"))
     return out
+
+
+def write_geometry_table(models, tracked, path):
+    """Per processed frame: the per-frame and the tracked stair's step count, rise, run, width."""
+    tracked_at = {t.header.stamp: t for t in tracked}
+    with open(path, "w") as handle:
+        handle.write("stamp,steps,rise,run,width,tracked_id,tracked_steps,tracked_rise,"
+                     "tracked_run,tracked_width\n")
+        for m in models:
+            t = tracked_at.get(m.header.stamp)
+            row = [m.header.stamp.to_sec(), m.step_count, m.mean_rise, m.mean_run, m.width]
+            row += [t.stair_id, t.step_count, t.mean_rise, t.mean_run, t.width] if t and \
+                t.detected else [0, 0, float("nan"), float("nan"), float("nan")]
+            handle.write(",".join("%.4f" % v if isinstance(v, float) else str(v)
+                                  for v in row) + "\n")
 
 
 def write_frames(models, debug_images, out_dir, count):

@@ -120,7 +120,7 @@ TEST_F(StairGeometryStageTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
   constexpr int kFrames = 8;
   for (int frame = 0; frame < kFrames; ++frame) {
     const Eigen::Vector3d base_in_odom(-1.5 + 0.05 * frame, 0.02 * frame, 0.0);
-    const Eigen::Isometry3d odom_from_base(Eigen::Translation3d(base_in_odom));
+    const Eigen::Isometry3d odom_from_base = Eigen::Isometry3d(Eigen::Translation3d(base_in_odom));
     const std_msgs::Header header = cameraHeader(200.0 + 0.1 * frame);
     geometry_msgs::TransformStamped odom_tf = transform(odom_from_base, "odom", "base_link");
     odom_tf.header.stamp = header.stamp;
