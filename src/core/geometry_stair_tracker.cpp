@@ -294,11 +294,17 @@ std::uint32_t StairTracker::update(const StairEstimate& detection, double time,
 
 bool StairTracker::tracked(StairEstimate& out, const Eigen::Vector3d& robot_position) const {
   out.clear();
+  double newest_update = -std::numeric_limits<double>::infinity();
+  for (const Track& track : tracks_) {
+    if (track.hits >= params_.min_hits) newest_update = std::max(newest_update, track.last_update);
+  }
   const Track* best = nullptr;
   for (const Track& track : tracks_) {
-    if (track.hits < params_.min_hits) continue;
-    if (best == nullptr || track.last_update > best->last_update ||
-        (track.last_update == best->last_update && track.hits > best->hits)) {
+    if (track.hits < params_.min_hits || newest_update - track.last_update > params_.recent_s) {
+      continue;
+    }
+    if (best == nullptr || track.hits > best->hits ||
+        (track.hits == best->hits && track.last_update > best->last_update)) {
       best = &track;
     }
   }

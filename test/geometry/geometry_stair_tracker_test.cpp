@@ -194,6 +194,36 @@ TEST(StairTracker, AnotherStairGetsAnotherTrack) {
   EXPECT_EQ(tracker.trackCount(), 3u);
 }
 
+TEST(StairTracker, AYoungSecondTrackDoesNotTakeOverThePublishedStair) {
+  const WorldStair established;
+  WorldStair duplicate = established;
+  duplicate.origin += 4.0 * established.lateral();
+  std::mt19937 rng(11);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  std::uint32_t established_id = 0;
+  for (int frame = 0; frame < 6; ++frame) {
+    established_id = tracker.update(observe(established, 0, 3, 0.005, rng), 0.1 * frame, robot);
+  }
+  StairEstimate tracked;
+  // The second stair is confirmed (two hits) and is the most recently updated: the stair with
+  // more detections, seen as recently, stays the published one.
+  for (int frame = 6; frame < 10; ++frame) {
+    const WorldStair& seen = frame % 2 == 0 ? duplicate : established;
+    tracker.update(observe(seen, 0, 3, 0.005, rng), 0.1 * frame, robot);
+    if (frame >= 8) {
+      ASSERT_TRUE(tracker.tracked(tracked, robot));
+      EXPECT_EQ(tracked.stair_id, established_id) << "frame " << frame;
+    }
+  }
+  // Once the established stair is no longer seen, the other one is published.
+  for (int frame = 10; frame < 20; ++frame) {
+    tracker.update(observe(duplicate, 0, 3, 0.005, rng), 0.1 * frame, robot);
+  }
+  ASSERT_TRUE(tracker.tracked(tracked, robot));
+  EXPECT_NE(tracked.stair_id, established_id);
+}
+
 TEST(StairTracker, DropsAnOutlierFrame) {
   const WorldStair stair;
   std::mt19937 rng(5);

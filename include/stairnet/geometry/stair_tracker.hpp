@@ -67,6 +67,9 @@ struct StairTrackerParams {
   double timeout_s = 2.0;
   // Tracks are reported once they have this many associated detections.
   int min_hits = 2;
+  // Of the reported tracks updated within this many seconds of the newest update, the one with
+  // the most detections is published: a young duplicate must not take over with every update.
+  double recent_s = 0.5;
   // Association gates: climbing directions within this angle (about the fixed frame's z), the
   // detection's nosings on the track's step lattice within these fractions of a run / rise, and
   // sideways within the track's width plus this margin (metres).
