@@ -273,8 +273,15 @@ class StairNetBagTest(unittest.TestCase):
             self.assertTrue(math.isnan(model.mean_rise), "a rise without steps")
             return
         self.assertTrue(model.detected)
-        self.assertTrue(finite(model.mean_rise, model.distance_to_first_step, model.confidence))
-        self.assertTrue(0.0 < model.mean_rise < 1.0, model.mean_rise)
+        self.assertTrue(finite(model.distance_to_first_step), model.distance_to_first_step)
+        self.assertTrue(finite(model.confidence), model.confidence)
+        # A step whose riser is cut by the image border has an inferred height and a NaN rise;
+        # the mean is over the measured rises.
+        measured_rises = [step.rise for step in model.steps if finite(step.rise)]
+        if measured_rises:
+            self.assertTrue(0.0 < model.mean_rise < 1.0, model.mean_rise)
+        else:
+            self.assertTrue(math.isnan(model.mean_rise), model.mean_rise)
         if model.step_count >= 2:
             self.assertTrue(finite(model.mean_run) and model.mean_run > 0.0, model.mean_run)
         q = model.stair_pose.orientation
