@@ -102,12 +102,14 @@ def percentile(values, q):
     return ordered[low] + (ordered[high] - ordered[low]) * (k - low)
 
 
-def summary(values):
+def summary(values, percentiles=(90, 99)):
     if not values:
         return {}
-    return {"count": len(values), "mean": statistics.fmean(values),
-            "median": statistics.median(values), "p90": percentile(values, 90),
-            "p99": percentile(values, 99), "min": min(values), "max": max(values)}
+    result = {"count": len(values), "mean": statistics.fmean(values),
+              "median": statistics.median(values)}
+    result.update({f"p{q}": percentile(values, q) for q in percentiles})
+    result.update({"min": min(values), "max": max(values)})
+    return result
 
 
 def run(args):

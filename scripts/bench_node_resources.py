@@ -49,7 +49,7 @@ import time
 import xmlrpc.client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_node_latency import launched_node  # noqa: E402
+from bench_node_latency import launched_node, summary as latency_summary  # noqa: E402
 
 OUTPUTS = {  # topic suffix -> (message module, class), published for every frame
     "stair_model": ("stairnet_ros.msg", "StairModel"),
@@ -60,19 +60,8 @@ OUTPUTS = {  # topic suffix -> (message module, class), published for every fram
 OPTIONAL_OUTPUTS = {"tracked_stair_model": ("stairnet_ros.msg", "StairModel")}
 
 
-def percentile(values, q):
-    ordered = sorted(values)
-    k = (len(ordered) - 1) * q / 100.0
-    low, high = int(k), min(int(k) + 1, len(ordered) - 1)
-    return ordered[low] + (ordered[high] - ordered[low]) * (k - low)
-
-
 def summary(values):
-    if not values:
-        return {}
-    return {"count": len(values), "mean": statistics.fmean(values),
-            "median": statistics.median(values), "p95": percentile(values, 95),
-            "min": min(values), "max": max(values)}
+    return latency_summary(values, percentiles=(95,))
 
 
 def load_frames(path, color_topic):
