@@ -183,7 +183,10 @@ class StairNetBagTest(unittest.TestCase):
             universal_newlines=True, timeout=FRAMES / RATE / PLAY_RATE + 60)
         self.assertEqual(player.returncode, 0, player.stdout)
 
-        # Drained: the counters stop moving and every frame in is processed or dropped.
+        # Drained: the counters stop moving (frames may still be in transport when the player
+        # exits) and every frame in is processed or dropped.
+        last_seen = {"counts": None, "since": time.time()}
+
         def drained():
             status = self.diagnostics.latest(NODE + ": processing")
             if status is None:
@@ -193,8 +196,12 @@ class StairNetBagTest(unittest.TestCase):
                 "frames in", "frames processed", "frames dropped", "frames rejected")}
             done = (counts["frames processed"] + counts["frames dropped"] +
                     counts["frames rejected"] == counts["frames in"] and counts["frames in"] > 0)
-            return counts if done and len(models.snapshot()) >= counts["frames processed"] \
-                else None
+            if counts != last_seen["counts"]:
+                last_seen.update(counts=counts, since=time.time())
+                return None
+            steady = time.time() - last_seen["since"] >= 2.0
+            return counts if steady and done and \
+                len(models.snapshot()) >= counts["frames processed"] else None
         counts = rt.wait_until(drained, 30)
         self.assertIsNotNone(counts, "frames in != processed + dropped + rejected after the "
                              "bag: %s" % self.diagnostics.describe(NODE, since))
