@@ -41,3 +41,7 @@ uint32 tread_point_count
 float32 inference_ms
 float32 postprocess_ms
 float32 latency_ms
+# CPU milliseconds the node process spent on this frame outside the forward pass, up to
+# publishing (letterbox, decoding, masks, clouds, 3D stair model, building the messages). Unlike
+# postprocess_ms it does not grow when other processes share the cores.
+float32 overhead_cpu_ms

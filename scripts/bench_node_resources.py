@@ -19,6 +19,9 @@ restamped to wall-clock time as a live driver stamps them.
        builds the markers and both clouds before it publishes the StairModel, so this covers
        them; it also covers this script's own serialization and both loopback transports (an
        upper bound of the node's own cost);
+     - the node's CPU time (StairModel.overhead_cpu_ms): CPU the node process spent on the
+       frame outside the forward pass, up to publishing; what the overhead costs on a machine
+       that other jobs do not share (wall times grow with the load, CPU time does not);
      - in the node after the input arrives (StairModel.postprocess_ms): letterbox, decoding,
        masks, clouds, the 3D stair model, message building;
      - input side = StairModel.latency_ms - inference_ms - postprocess_ms: transport in,
@@ -227,6 +230,7 @@ def measure_overhead(feeder, outputs, frames, warmup, timeout):
         all_ms = (max(last.values()) - stamp * 1e-9) * 1e3
         inference, post, latency = model.inference_ms, model.postprocess_ms, model.latency_ms
         rows.append({"overhead_ms": model_ms - inference, "inference_ms": inference,
+                     "overhead_cpu_ms": model.overhead_cpu_ms,
                      "in_node_ms": post, "input_side_ms": latency - inference - post,
                      "output_side_ms": model_ms - latency,
                      "all_outputs_after_publish_ms": all_ms - latency,
@@ -308,7 +312,8 @@ def run(args):
         "overhead": {
             "frames": len(rows), "lost": lost, "warmup": args.warmup,
             **{key: summary([row[key] for row in rows])
-               for key in ("overhead_ms", "inference_ms", "in_node_ms", "input_side_ms",
+               for key in ("overhead_ms", "overhead_cpu_ms", "inference_ms", "in_node_ms",
+                           "input_side_ms",
                            "output_side_ms", "all_outputs_after_publish_ms",
                            "bench_publish_ms", "riser_points",
                            "tread_points", "lines")},
@@ -370,7 +375,8 @@ def main(argv=None):
         print(f"node overhead beyond the forward pass ({overhead['frames']} frames "
               f"{result['image_size'][0]}x{result['image_size'][1]}): median {o['median']:.2f} ms, "
               f"p95 {o['p95']:.2f} ms (in the node: median {n['median']:.2f}, "
-              f"p95 {n['p95']:.2f})", flush=True)
+              f"p95 {n['p95']:.2f}; its CPU time: median "
+              f"{overhead['overhead_cpu_ms']['median']:.2f})", flush=True)
     slope = memory["slope_mb_per_1000_processed"]
     print(f"node memory: RSS {memory['rss_start_mb']:.0f} MB at start, "
           f"{memory['rss_peak_mb']:.0f} MB peak, {memory['rss_end_mb']:.0f} MB at the end; "

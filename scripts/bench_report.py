@@ -265,6 +265,10 @@ def node_resources_section(resources, lines, results, missing):
                           "worker (`latency_ms` − forward − `postprocess_ms`)"),
         ("output_side_ms", "… output side: publishing, transport out (received − "
                            "`latency_ms`)"),
+        ("overhead_cpu_ms", "**The node's CPU time per frame outside the forward pass** "
+                            "(process CPU up to publishing: letterbox, decoding, masks, clouds, "
+                            "3D stair model, messages; `overhead_cpu_ms`; does not grow with "
+                            "the load)"),
         ("bench_publish_ms", "Not counted: this benchmark publishing one frame's messages "
                              "(images, infos, IMU, tf; overlaps the node's work)"),
         ("inference_ms", "Forward pass, not counted (`inference_ms`)"),

@@ -66,7 +66,6 @@ class Preprocessor {
   Letterbox letterbox_;
   cv::Mat padded_;
   cv::Mat resized_;
-  cv::Mat converted_;
   // Per network channel: normalized value of each 8-bit level (exact, and cheaper than maths).
   std::array<std::array<float, 256>, 3> value_lut_{};
 };

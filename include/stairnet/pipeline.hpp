@@ -40,6 +40,8 @@ struct FrameInput {
 struct StageTimings {
   double preprocess_ms = 0.0;
   double inference_ms = 0.0;
+  // CPU time of the whole process during the forward pass (OpenCV's worker threads included).
+  double inference_cpu_ms = 0.0;
   double decode_link_ms = 0.0;
   double mask_ms = 0.0;
   double cloud_ms = 0.0;

@@ -25,6 +25,8 @@ struct StairModelTimings {
   double postprocess_ms = 0.0;
   // Input stamp to publication, in ROS time.
   double latency_ms = 0.0;
+  // Process CPU time of the frame outside the forward pass.
+  double overhead_cpu_ms = 0.0;
 };
 
 // The per-frame StairModel from a Detection: lines with image endpoints and, when `depth` is

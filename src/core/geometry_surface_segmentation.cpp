@@ -171,8 +171,12 @@ bool SurfaceSegmenter::dominantNormal(const SurfacePoints& points, SurfaceClass 
     if (n.norm() < 1e-6) continue;
     n.normalize();
     if (n.dot(sum) < 0.0) n = -n;
+    // Inverse-variance weights: a single riser's normal is sharp; a component of several risers
+    // (a row of them above the camera, merged in the image) fits a slanted plane through their
+    // edges, with a large normal uncertainty, and must not outvote it.
     const double ratio = static_cast<double>(fit.inlier_count) / std::max(1, fit.point_count);
-    sum += fit.inlier_count * ratio * n;
+    const double stddev = std::max(fit.normal_stddev, 1e-4);
+    sum += ratio / (stddev * stddev) * n;
   }
   if (sum.norm() < 1e-9) return false;
   normal = sum.normalized();

@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "stairnet/cpu_stopwatch.hpp"
 #include "stairnet/head_decoder.hpp"
 #include "stairnet/image_mapping.hpp"
 #include "stairnet/stopwatch.hpp"
@@ -99,11 +100,14 @@ void Pipeline::process(const FrameInput& frame, Detection& detection) {
   const Letterbox& letterbox =
       preprocessor_.run(frame.image, frame.order, model_.info().input_size, blob_);
   const double preprocess_ms = stage.lap();
+  ProcessCpuStopwatch forward_cpu;
   model_.forward(blob_, outputs_);
+  const double inference_cpu_ms = forward_cpu.lap();
   const double inference_ms = stage.lap();
   post_.run(outputs_, frame, letterbox, detection);
   detection.timings.preprocess_ms = preprocess_ms;
   detection.timings.inference_ms = inference_ms;
+  detection.timings.inference_cpu_ms = inference_cpu_ms;
   detection.timings.total_ms = total.lap();
 }
 

@@ -112,6 +112,7 @@ void fillStairModel(const stairnet::Detection& detection, const DepthLookup& dep
   model.inference_ms = static_cast<float>(timings.inference_ms);
   model.postprocess_ms = static_cast<float>(timings.postprocess_ms);
   model.latency_ms = static_cast<float>(timings.latency_ms);
+  model.overhead_cpu_ms = static_cast<float>(timings.overhead_cpu_ms);
 }
 
 }  // namespace stairnet_ros

@@ -15,6 +15,7 @@
 #include <boost/weak_ptr.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "stairnet/cpu_stopwatch.hpp"
 #include "stairnet/stopwatch.hpp"
 #include "stairnet_ros/StairModel.h"
 #include "stairnet_ros/cloud_message.hpp"
@@ -454,6 +455,7 @@ void StairNetNodelet::workerLoop() {
 
 void StairNetNodelet::processFrame(const InputFrame& frame) {
   stairnet::Stopwatch node_clock;
+  stairnet::ProcessCpuStopwatch node_cpu;
   applyPendingParams();
   const stairnet::PostProcessParams& post = pipeline_->postProcessor().params();
 
@@ -542,12 +544,15 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
     node_ms += geometry_ms;
     model->postprocess_ms += static_cast<float>(geometry_ms);
   }
+  model->overhead_cpu_ms =
+      static_cast<float>(std::max(0.0, node_cpu.lap() - detection_.timings.inference_cpu_ms));
 
   model->latency_ms = static_cast<float>((ros::Time::now() - frame.header.stamp).toSec() * 1e3);
   if (tracked) {
     tracked->inference_ms = model->inference_ms;
     tracked->postprocess_ms = model->postprocess_ms;
     tracked->latency_ms = model->latency_ms;
+    tracked->overhead_cpu_ms = model->overhead_cpu_ms;
   }
 
   if (model_pub_.getNumSubscribers() > 0) model_pub_.publish(model);

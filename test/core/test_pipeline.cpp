@@ -254,6 +254,7 @@ TEST(Pipeline, RunsTheTinyModelEndToEndOnA640x480Frame) {
   const StageTimings& t = detection.timings;
   EXPECT_GT(t.preprocess_ms, 0.0);
   EXPECT_GT(t.inference_ms, 0.0);
+  EXPECT_GT(t.inference_cpu_ms, 0.0);
   EXPECT_GT(t.mask_ms, 0.0);
   EXPECT_GE(t.total_ms,
             t.preprocess_ms + t.inference_ms + t.decode_link_ms + t.mask_ms + t.cloud_ms - 1e-6);

@@ -50,6 +50,7 @@ TEST(StairModelMessage, LinesGet3dEndpointsFromTheDepth) {
   timings.inference_ms = 20.0;
   timings.postprocess_ms = 3.0;
   timings.latency_ms = 40.0;
+  timings.overhead_cpu_ms = 2.5;
 
   StairModel model;
   fillStairModel(detectionWithLines(), lookup, header(), timings, StairModelParams(), model);
@@ -76,6 +77,7 @@ TEST(StairModelMessage, LinesGet3dEndpointsFromTheDepth) {
   EXPECT_FLOAT_EQ(model.inference_ms, 20.0f);
   EXPECT_FLOAT_EQ(model.postprocess_ms, 3.0f);
   EXPECT_FLOAT_EQ(model.latency_ms, 40.0f);
+  EXPECT_FLOAT_EQ(model.overhead_cpu_ms, 2.5f);
   // Geometry is left to the 3D stair model.
   EXPECT_EQ(model.step_count, 0u);
   EXPECT_TRUE(model.steps.empty());

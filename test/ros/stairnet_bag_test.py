@@ -249,6 +249,8 @@ class StairNetBagTest(unittest.TestCase):
             self.check_geometry(model)
             self.assertGreater(model.inference_ms, 0.0)
             self.assertGreaterEqual(model.postprocess_ms, 0.0)
+            # Letterbox, masks, clouds and the stair model of a 640x480 frame cost CPU time.
+            self.assertGreater(model.overhead_cpu_ms, 0.0)
             self.assertTrue(math.isfinite(model.latency_ms))
             if model.lines:
                 self.assertTrue(model.detected)

@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "eval_statistics.hpp"
 #include "stairnet/geometry/stair_model.hpp"
@@ -417,6 +419,26 @@ int run(const Options& options) {
       eval::FrameResult net = compare(frame, truth, estimate, net_watch.lap());
       net.seed = seed;
       net_results.push_back(net);
+      if (options.only >= 0) {
+        cv::Mat overlay = frame.bgr.clone();
+        overlay.setTo(cv::Scalar(0, 0, 255), detection.class_mask == kRiser);
+        overlay.setTo(cv::Scalar(255, 0, 0), detection.class_mask == kTread);
+        cv::addWeighted(frame.bgr, 0.5, overlay, 0.5, 0.0, overlay);
+        for (const StairLine& line : detection.lines) {
+          cv::line(
+              overlay, line.start, line.end,
+              line.type == LineType::kConvex ? cv::Scalar(255, 255, 0) : cv::Scalar(0, 255, 255),
+              2);
+        }
+        cv::imwrite("/tmp/stair_eval_network.png", overlay);
+        dumpScene(frame, truth, estimate, estimator);
+      }
+      if (options.verbose) {
+        std::printf(
+            "          network: det %d steps %d dir %s rise %.1f run %.1f mm nosing %.1f mm\n",
+            net.detected, net.steps, stairDirectionName(estimate.direction), 1e3 * net.rise_error,
+            1e3 * net.run_error, 1e3 * net.nosing_error);
+      }
     }
   }
 
