@@ -128,18 +128,60 @@ StairTracker::LatticeFit StairTracker::fitLattice(const Track& track,
   return fit;
 }
 
+const StairTracker::Track* StairTracker::trackUnder(const StairEstimate& detection) const {
+  const auto lowest = std::min_element(
+      detection.steps.begin(), detection.steps.end(),
+      [](const StairStepEstimate& a, const StairStepEstimate& b) { return a.height < b.height; });
+  const Eigen::Vector2d detection_climb = climbDirection2d(detection);
+  const double detection_yaw = std::atan2(detection_climb.y(), detection_climb.x());
+  const Track* found = nullptr;
+  for (const Track& track : tracks_) {
+    if (track.hits < params_.min_hits || track.steps.empty()) continue;
+    if (std::abs(wrapAngle(detection_yaw - track.yaw.mean)) >
+        params_.max_yaw_difference_deg * kDegree) {
+      continue;
+    }
+    const Eigen::Vector2d climb(std::cos(track.yaw.mean), std::sin(track.yaw.mean));
+    const Eigen::Vector2d lateral(-climb.y(), climb.x());
+    const Eigen::Vector2d offset = lowest->nosingCentre().head<2>() - track.xy.mean;
+    const double run = track.run.mean;
+    const double along_low = (track.steps.begin()->first - 1) * run;
+    const double along_high = (track.steps.rbegin()->first + 1) * run;
+    const double along = offset.dot(climb);
+    const double half_width = 0.5 * finiteOr(track.width.mean, 1.0);
+    if (along >= along_low && along <= along_high &&
+        std::abs(offset.dot(lateral)) <= half_width + params_.lateral_margin &&
+        (found == nullptr || track.hits > found->hits)) {
+      found = &track;
+    }
+  }
+  return found;
+}
+
+std::uint32_t StairTracker::inheritId(std::size_t index) {
+  Track& track = tracks_[index];
+  if (track.supersedes == 0 || track.hits < params_.min_hits) return track.id;
+  const auto old = std::find_if(tracks_.begin(), tracks_.end(),
+                                [&](const Track& other) { return other.id == track.supersedes; });
+  if (old != tracks_.end() && old->last_update >= track.created) return track.id;  // both seen
+  const std::uint32_t id = track.supersedes;
+  track.id = id;
+  track.supersedes = 0;
+  if (old != tracks_.end()) tracks_.erase(old);  // invalidates `track`
+  return id;
+}
+
 void StairTracker::start(const StairEstimate& detection, double time) {
   Track track;
   track.id = next_id_++;
+  if (const Track* under = trackUnder(detection)) track.supersedes = under->id;
   track.created = track.last_update = track.last_predict = time;
   const Eigen::Vector2d climb = climbDirection2d(detection);
   track.yaw.reset(std::atan2(climb.y(), climb.x()), square(params_.yaw_stddev_deg * kDegree));
-  track.rise.reset(detection.mean_rise,
-                   square(std::max(finiteOr(detection.mean_rise_stddev, 0.0),
-                                   params_.min_parameter_stddev)));
-  track.run.reset(detection.mean_run,
-                  square(std::max(finiteOr(detection.mean_run_stddev, 0.0),
-                                  params_.min_parameter_stddev)));
+  track.rise.reset(detection.mean_rise, square(std::max(finiteOr(detection.mean_rise_stddev, 0.0),
+                                                        params_.min_parameter_stddev)));
+  track.run.reset(detection.mean_run, square(std::max(finiteOr(detection.mean_run_stddev, 0.0),
+                                                      params_.min_parameter_stddev)));
   // Lattice step 0 is the detection's lowest step.
   const auto lowest = std::min_element(
       detection.steps.begin(), detection.steps.end(),
@@ -150,8 +192,8 @@ void StairTracker::start(const StairEstimate& detection, double time) {
   track.z.reset(origin.z(), variance);
   LatticeFit fit;
   for (const StairStepEstimate& step : detection.steps) {
-    fit.lattice.push_back(static_cast<int>(std::lround((step.height - lowest->height) /
-                                                       detection.mean_rise)));
+    fit.lattice.push_back(
+        static_cast<int>(std::lround((step.height - lowest->height) / detection.mean_rise)));
   }
   fit.valid = true;
   // The first detection initialises every filter (fuse skips the already-set ones' update).
@@ -219,10 +261,9 @@ void StairTracker::fuse(Track& track, const StairEstimate& detection, const Latt
     const double variance = std::max(1.0 / weight_sum, square(params_.min_position_stddev));
     const double predicted_along = track.xy.mean.dot(climb);
     const bool outlier =
-        settled &&
-        (std::abs(along - predicted_along) >
-             gate * std::sqrt(track.xy.varianceAlong(climb) + variance) ||
-         track.z.normalisedInnovation(z, variance) > gate);
+        settled && (std::abs(along - predicted_along) >
+                        gate * std::sqrt(track.xy.varianceAlong(climb) + variance) ||
+                    track.z.normalisedInnovation(z, variance) > gate);
     if (outlier && track.position_rejections < params_.max_rejections) {
       ++track.position_rejections;
     } else {
@@ -243,8 +284,7 @@ void StairTracker::fuse(Track& track, const StairEstimate& detection, const Latt
     const bool step_settled = step_track.hits > params_.min_hits;
     const auto step_update = [&](ScalarKalman& filter, double value, double stddev) {
       if (!std::isfinite(value)) return;
-      const double variance =
-          square(std::max(finiteOr(stddev, 0.0), params_.min_parameter_stddev));
+      const double variance = square(std::max(finiteOr(stddev, 0.0), params_.min_parameter_stddev));
       if (step_settled) {
         filter.gatedUpdate(value, variance, gate, params_.max_rejections);
       } else {
@@ -284,12 +324,12 @@ std::uint32_t StairTracker::update(const StairEstimate& detection, double time,
   }
   if (best != nullptr) {
     fuse(*best, detection, best_fit, time);
-    return best->id;
+    return inheritId(static_cast<std::size_t>(best - tracks_.data()));
   }
   // A new stair needs a run to lay its lattice out: at least two steps.
   if (!std::isfinite(detection.mean_run) || detection.mean_run <= 0.0) return 0;
   start(detection, time);
-  return tracks_.back().id;
+  return inheritId(tracks_.size() - 1);
 }
 
 bool StairTracker::tracked(StairEstimate& out, const Eigen::Vector3d& robot_position) const {
@@ -324,10 +364,9 @@ bool StairTracker::tracked(StairEstimate& out, const Eigen::Vector3d& robot_posi
   out.direction = track.descending_votes > track.ascending_votes ? StairDirection::kDescending
                                                                  : StairDirection::kAscending;
   const bool descending = out.direction == StairDirection::kDescending;
-  out.confidence =
-      std::clamp(track.confidence * std::min(1.0, static_cast<double>(track.hits) /
-                                                      (params_.min_hits + 3)),
-                 0.0, 1.0);
+  out.confidence = std::clamp(
+      track.confidence * std::min(1.0, static_cast<double>(track.hits) / (params_.min_hits + 3)),
+      0.0, 1.0);
   out.mean_rise = track.rise.mean;
   out.mean_run = track.run.mean;
   out.width = track.width.initialised ? track.width.mean : kNotEstimated;
@@ -356,7 +395,9 @@ bool StairTracker::tracked(StairEstimate& out, const Eigen::Vector3d& robot_posi
     step = StairStepEstimate();
     step.index = static_cast<int>(i);
     const auto value = [](const ScalarKalman& f) { return f.initialised ? f.mean : kNotEstimated; };
-    const auto sd = [](const ScalarKalman& f) { return f.initialised ? f.stddev() : kNotEstimated; };
+    const auto sd = [](const ScalarKalman& f) {
+      return f.initialised ? f.stddev() : kNotEstimated;
+    };
     step.rise = value(step_track.rise);
     step.run = value(step_track.run);
     step.width = value(step_track.width);

@@ -55,8 +55,8 @@ struct WorldStair {
 // A per-frame estimate of steps first..last (walking order ascending), with Gaussian noise of
 // `sigma` on every nosing coordinate, rise, run and width, and the climbing direction turned by
 // yaw noise.
-StairEstimate observe(const WorldStair& stair, int first, int last, double sigma,
-                      std::mt19937& rng, bool width_seen = true) {
+StairEstimate observe(const WorldStair& stair, int first, int last, double sigma, std::mt19937& rng,
+                      bool width_seen = true) {
   std::normal_distribution<double> noise(0.0, sigma);
   StairEstimate e;
   e.detected = true;
@@ -103,6 +103,14 @@ double standardDeviation(const std::vector<double>& values) {
   return std::sqrt(sum / static_cast<double>(values.size() - 1));
 }
 
+// The same stair with its lattice half a step off (a wrong first estimate from far away):
+// detections of the real stair do not fit it.
+WorldStair halfAStepOff(const WorldStair& stair) {
+  WorldStair off = stair;
+  off.origin += 0.5 * stair.run * stair.climb() + Eigen::Vector3d(0.0, 0.0, 0.5 * stair.rise);
+  return off;
+}
+
 TEST(StairTracker, SteadierThanItsInputWithAStableIdWhileTheVisibleStepsShift) {
   const WorldStair stair;
   std::mt19937 rng(42);
@@ -126,8 +134,7 @@ TEST(StairTracker, SteadierThanItsInputWithAStableIdWhileTheVisibleStepsShift) {
     raw_rise.push_back(detection.mean_rise);
     tracked_rise.push_back(tracked.mean_rise);
     // Step 0 of the track is the lowest step ever seen (lattice 0).
-    tracked_origin_error.push_back(
-        (tracked.stair_pose.translation() - stair.nosing(0)).norm());
+    tracked_origin_error.push_back((tracked.stair_pose.translation() - stair.nosing(0)).norm());
   }
   EXPECT_EQ(tracker.trackCount(), 1u);
   // Steadier out than in, and close to the truth.
@@ -222,6 +229,51 @@ TEST(StairTracker, AYoungSecondTrackDoesNotTakeOverThePublishedStair) {
   }
   ASSERT_TRUE(tracker.tracked(tracked, robot));
   EXPECT_NE(tracked.stair_id, established_id);
+}
+
+TEST(StairTracker, AStairFirstSeenWrongKeepsItsIdWhenTheBetterEstimateReplacesIt) {
+  const WorldStair stair;
+  const WorldStair first_guess = halfAStepOff(stair);
+  std::mt19937 rng(21);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  StairEstimate tracked;
+  std::uint32_t id = 0;
+  for (int frame = 0; frame < 4; ++frame) {
+    id = tracker.update(observe(first_guess, 0, 2, 0.003, rng), 0.1 * frame, robot);
+  }
+  ASSERT_TRUE(tracker.tracked(tracked, robot));
+  ASSERT_EQ(tracked.stair_id, id);
+  for (int frame = 4; frame < 12; ++frame) {
+    tracker.update(observe(stair, 0, 2, 0.003, rng), 0.1 * frame, robot);
+    ASSERT_TRUE(tracker.tracked(tracked, robot));
+    EXPECT_EQ(tracked.stair_id, id) << "frame " << frame;
+  }
+  // The better track replaced the first one: one track, where the stair really is.
+  EXPECT_EQ(tracker.trackCount(), 1u);
+  EXPECT_LT((tracked.stair_pose.translation() - stair.nosing(0)).norm(), 0.02);
+}
+
+TEST(StairTracker, AnOddFrameOnAStairThatIsStillSeenDoesNotReplaceIt) {
+  const WorldStair stair;
+  const WorldStair odd = halfAStepOff(stair);
+  std::mt19937 rng(23);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  std::uint32_t id = 0;
+  for (int frame = 0; frame < 6; ++frame) {
+    id = tracker.update(observe(stair, 0, 2, 0.003, rng), 0.1 * frame, robot);
+  }
+  // Odd frames (twice: enough to confirm a track of their own) between good ones.
+  StairEstimate tracked;
+  for (int frame = 6; frame < 12; ++frame) {
+    const WorldStair& seen = frame % 2 == 0 ? odd : stair;
+    tracker.update(observe(seen, 0, 2, 0.003, rng), 0.1 * frame, robot);
+    ASSERT_TRUE(tracker.tracked(tracked, robot));
+    EXPECT_EQ(tracked.stair_id, id) << "frame " << frame;
+    EXPECT_LT((tracked.stair_pose.translation() - stair.nosing(0)).norm(), 0.02)
+        << "frame " << frame;
+  }
 }
 
 TEST(StairTracker, DropsAnOutlierFrame) {

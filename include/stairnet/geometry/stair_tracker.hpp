@@ -53,7 +53,8 @@ struct PlanarKalman {
     covariance = value_variance * Eigen::Matrix2d::Identity();
   }
   void predict(double process_variance_per_s, double dt) {
-    if (initialised && dt > 0.0) covariance += process_variance_per_s * dt * Eigen::Matrix2d::Identity();
+    if (initialised && dt > 0.0)
+      covariance += process_variance_per_s * dt * Eigen::Matrix2d::Identity();
   }
   // Fuses a measurement of direction . point (direction a unit vector).
   void updateAlong(const Eigen::Vector2d& direction, double value, double value_variance);
@@ -98,7 +99,9 @@ struct StairTrackerParams {
 // direction), the mean rise / run / width and, per step of its lattice, the step's own rise,
 // run and width, each in a random-walk Kalman filter. Detections are associated with the track
 // whose step lattice their nosings fit (so a detection whose first visible step is another one
-// still lands on the right steps); unmatched detections start new tracks with a new id.
+// still lands on the right steps); unmatched detections start new tracks with a new id. A new
+// track on the same stair as an existing one (its first estimate was wrong: the lattice does not
+// fit, the place does) keeps the stair's id once it has replaced the old track.
 class StairTracker {
  public:
   explicit StairTracker(StairTrackerParams params = {});
@@ -135,8 +138,11 @@ class StairTracker {
     int ascending_votes = 0;
     int descending_votes = 0;
     int position_rejections = 0;  // outlying step-0 positions in a row
-    PlanarKalman xy;            // lattice step 0's nosing centre, horizontally
-    ScalarKalman z, yaw;        // its height; the climbing direction's yaw
+    // The track this one started on top of (same place and climbing direction, lattice not
+    // matching): it takes over that id once confirmed and once the other is no longer seen.
+    std::uint32_t supersedes = 0;
+    PlanarKalman xy;      // lattice step 0's nosing centre, horizontally
+    ScalarKalman z, yaw;  // its height; the climbing direction's yaw
     ScalarKalman rise, run, width;
     std::map<int, StepTrack> steps;  // by lattice index
   };
@@ -151,6 +157,13 @@ class StairTracker {
   };
 
   LatticeFit fitLattice(const Track& track, const StairEstimate& detection) const;
+  // The confirmed track whose stair the detection lies on (climbing directions within the yaw
+  // gate, its lowest nosing within the track's steps, one run of margin, and its width); null
+  // when none.
+  const Track* trackUnder(const StairEstimate& detection) const;
+  // Track `index`, once confirmed, takes over the id of the track it superseded if that one
+  // has not been seen since (and removes it). Returns the track's id.
+  std::uint32_t inheritId(std::size_t index);
   void predict(Track& track, double time) const;
   void start(const StairEstimate& detection, double time);
   void fuse(Track& track, const StairEstimate& detection, const LatticeFit& fit, double time);
