@@ -416,28 +416,32 @@ struct StairModelEstimator::Impl {
   // +1 when the axis points upstairs. Treads at two or more heights decide (height grows
   // upstairs); else visible risers (they face downstairs, and the riser axis already points
   // away from them); else unknown (0).
-  int climbSign(const Eigen::Vector3d& axis, bool axis_from_risers) const {
-    const auto& fragments = self.debug_.treads;
-    double w = 0.0, sx = 0.0, sh = 0.0;
-    double h_min = 1e9, h_max = -1e9;
-    for (const SurfaceFragment& f : fragments) {
-      const double weight = f.fit.inlier_count;
-      const double h = up.dot(f.fit.centroid);
-      w += weight;
-      sx += weight * axis.dot(f.fit.centroid);
-      sh += weight * h;
-      h_min = std::min(h_min, h);
-      h_max = std::max(h_max, h);
-    }
-    if (fragments.size() >= 2 && h_max - h_min >= 0.5 * params.min_rise) {
-      const double mx = sx / w, mh = sh / w;
-      double covariance = 0.0;
-      for (const SurfaceFragment& f : fragments) {
-        covariance +=
-            f.fit.inlier_count * (axis.dot(f.fit.centroid) - mx) * (up.dot(f.fit.centroid) - mh);
+  // +1 when the stair climbs along +axis, -1 along -axis, 0 when unknown. Every pair of
+  // surfaces (treads and risers) at clearly different heights votes with the sign of its
+  // (position along the axis) x (height) difference, weighted by the smaller one's inliers: a
+  // stair's surfaces rise along the climbing direction, and one stray fragment (a wall top, a
+  // landing beside the flight) is outvoted by the pairs of the real steps instead of tipping a
+  // mean.
+  int climbSign(const Eigen::Vector3d& axis, bool axis_from_risers) {
+    auto& centres = self.sign_fragments_;
+    centres.clear();
+    for (const auto* list : {&self.debug_.treads, &self.debug_.risers}) {
+      for (const SurfaceFragment& f : *list) {
+        centres.push_back({axis.dot(f.fit.centroid), up.dot(f.fit.centroid),
+                           static_cast<double>(f.fit.inlier_count)});
       }
-      if (std::abs(covariance) > 1e-12) return covariance > 0.0 ? 1 : -1;
     }
+    double vote = 0.0;
+    for (std::size_t i = 0; i < centres.size(); ++i) {
+      for (std::size_t j = i + 1; j < centres.size(); ++j) {
+        const double dh = centres[j].height - centres[i].height;
+        const double dx = centres[j].along - centres[i].along;
+        if (std::abs(dh) < 0.5 * params.min_rise || std::abs(dx) < 1e-6) continue;
+        vote += ((dh > 0.0) == (dx > 0.0) ? 1.0 : -1.0) *
+                std::min(centres[i].weight, centres[j].weight);
+      }
+    }
+    if (vote != 0.0) return vote > 0.0 ? 1 : -1;
     return axis_from_risers ? 1 : 0;
   }
 

@@ -131,6 +131,10 @@ class StairModelEstimator {
   std::vector<double> slopes_;
   std::vector<double> pair_slopes_;
   std::vector<int> merged_indices_;
+  struct FragmentCentre {
+    double along, height, weight;
+  };
+  std::vector<FragmentCentre> sign_fragments_;
 };
 
 }  // namespace stairnet
