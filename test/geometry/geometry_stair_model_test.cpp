@@ -21,7 +21,30 @@ struct Scenario {
   double outliers = 0.0;
   int stride = 1;
   bool with_lines = false;
+  // A horizontal patch that is not a step but is labelled tread (what a network does with a
+  // box or a wall top): x and y ranges in the stair frame and its height; empty when x0 >= x1.
+  double stray_x0 = 0.0, stray_x1 = 0.0, stray_y0 = 0.0, stray_y1 = 0.0, stray_z = 0.0;
 };
+
+// Paints the scenario's stray patch into the rendering where it is nearer than what is there.
+void paintStrayTread(const Scenario& s, const PinholeIntrinsics& k, test::RenderedStair& out) {
+  if (s.stray_x0 >= s.stray_x1) return;
+  const Eigen::Vector3d origin = s.stair_from_camera.translation();
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const Eigen::Vector3d d =
+          s.stair_from_camera.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+      const double t = (s.stray_z - origin.z()) / d.z();
+      const Eigen::Vector3d p = origin + t * d;
+      const float depth = out.depth.at<float>(v, u);
+      if (t > 0.0 && p.x() >= s.stray_x0 && p.x() <= s.stray_x1 && p.y() >= s.stray_y0 &&
+          p.y() <= s.stray_y1 && !(depth <= t)) {
+        out.class_mask.at<std::uint8_t>(v, u) = kTread;
+        out.depth.at<float>(v, u) = static_cast<float>(t);  // t is the depth: d has z = 1
+      }
+    }
+  }
+}
 
 // Target frame = the stair frame itself (z up), so the expected values are the stair's own.
 struct Result {
@@ -33,7 +56,9 @@ Result run(const Scenario& s, StairModelParams params = {}) {
   const PinholeIntrinsics k = test::testIntrinsics();
   test::RenderedStair rendered;
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
-  if (s.noise_k > 0.0 || s.outliers > 0.0) test::addDepthNoise(rendered.depth, s.noise_k, s.outliers, 7);
+  paintStrayTread(s, k, rendered);
+  if (s.noise_k > 0.0 || s.outliers > 0.0)
+    test::addDepthNoise(rendered.depth, s.noise_k, s.outliers, 7);
   Result result;
   test::buildTestClouds(rendered, k, s.stride, result.clouds);
   const std::vector<StairLine> lines = test::testNosingLines(s.stair, s.stair_from_camera, k);
@@ -90,7 +115,8 @@ TEST(StairModel, DescendingFromLanding) {
   EXPECT_NEAR(e.mean_rise, s.stair.rise, 0.003);
   EXPECT_NEAR(e.mean_run, s.stair.run, 0.005);
   // Origin at the landing's nosing (the first the robot meets), x still up the flight.
-  const Eigen::Vector3d top(s.stair.nosingX(s.stair.steps), 0.0, s.stair.treadHeight(s.stair.steps));
+  const Eigen::Vector3d top(s.stair.nosingX(s.stair.steps), 0.0,
+                            s.stair.treadHeight(s.stair.steps));
   EXPECT_NEAR((e.stair_pose.translation() - top).norm(), 0.0, 0.01);
   EXPECT_NEAR(e.climbDirection().dot(Eigen::Vector3d::UnitX()), 1.0, 1e-4);
 }
@@ -133,6 +159,24 @@ TEST(StairModel, Stride2) {
   EXPECT_EQ(r.estimate.step_count, s.stair.steps);
   EXPECT_NEAR(r.estimate.mean_rise, s.stair.rise, 0.005);
   EXPECT_NEAR(r.estimate.mean_run, s.stair.run, 0.008);
+}
+
+// A large stray "tread" between the camera and the flight, higher than the landing (a table
+// top): the flight's own surfaces still say which way it climbs.
+TEST(StairModel, AStrayTreadBeforeTheFlightDoesNotTurnTheStairAround) {
+  Scenario s = ascendingFront(1.8, 1.6);
+  s.stray_x0 = -1.3;
+  s.stray_x1 = -0.6;
+  s.stray_y0 = 0.2;
+  s.stray_y1 = 1.0;
+  s.stray_z = 0.7;
+  const Result r = run(s);
+  ASSERT_GT(r.clouds.tread.size(), 0u);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.direction, StairDirection::kAscending);
+  EXPECT_NEAR(r.estimate.climbDirection().dot(Eigen::Vector3d::UnitX()), 1.0, 1e-3);
+  EXPECT_EQ(r.estimate.step_count, s.stair.steps);
+  EXPECT_NEAR(r.estimate.mean_rise, s.stair.rise, 0.003);
 }
 
 // Nosing lines from the image move the nosings onto the lines; the result must stay exact.
@@ -186,6 +230,7 @@ TEST(StairModel, UpFromTheTreadsWithoutGravity) {
   const PinholeIntrinsics k = test::testIntrinsics();
   test::RenderedStair rendered;
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
+  paintStrayTread(s, k, rendered);
   test::addDepthNoise(rendered.depth, 1.0, 0.0, 3);
   SurfaceClouds clouds;
   test::buildTestClouds(rendered, k, 1, clouds);
@@ -204,7 +249,8 @@ TEST(StairModel, UpFromTheTreadsWithoutGravity) {
   EXPECT_EQ(e.step_count, s.stair.steps);
   EXPECT_NEAR(e.mean_rise, s.stair.rise, 0.005);
   EXPECT_NEAR(e.mean_run, s.stair.run, 0.006);
-  const Eigen::Vector3d true_up = s.stair_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d true_up =
+      s.stair_from_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
   EXPECT_GT(e.up().dot(true_up), std::cos(1.0 * kDeg));
 }
 
