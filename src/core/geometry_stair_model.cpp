@@ -158,6 +158,10 @@ struct StairModelEstimator::Impl {
   std::vector<Surface> treads;
   std::vector<Surface> risers;
   std::vector<StepBuild> steps;
+  // Longest-chain search over `steps`: per step, the best chain ending there.
+  std::vector<int> chain_length;
+  std::vector<int> chain_previous;
+  std::vector<double> chain_distance;
 
   Impl(StairModelEstimator& estimator, const StairObservation& obs)
       : self(estimator),
@@ -779,28 +783,42 @@ struct StairModelEstimator::Impl {
 
   void fillEstimate(const Axes& axes, int sign, StairEstimate& estimate) {
     if (steps.empty()) return;
-    // The flight: the longest chain of plausible neighbours (ties: the one nearer the camera).
-    std::size_t best_begin = 0, best_length = 0;
-    double best_distance = 1e18;
+    // The flight: the longest chain of plausible neighbours in height order (ties: the one
+    // nearer the camera). A chain may pass over a surface that links to neither neighbour (a
+    // stray fragment at a height between two steps'), so that one stray does not cut the
+    // flight in two; leaving out a real step would make the chain shorter.
     const Eigen::Vector3d camera = axes.toFrame(camera_centre);
-    for (std::size_t begin = 0; begin < steps.size();) {
-      std::size_t end = begin + 1;
-      while (end < steps.size() && linked(steps[end - 1], steps[end])) ++end;
-      double distance = 1e18;
-      for (std::size_t i = begin; i < end; ++i) {
-        distance = std::min(distance, std::abs(steps[i].nosing_x - camera.x()));
+    const std::size_t count = steps.size();
+    chain_length.assign(count, 1);
+    chain_previous.assign(count, -1);
+    chain_distance.resize(count);
+    std::size_t best_end = 0;
+    for (std::size_t j = 0; j < count; ++j) {
+      chain_distance[j] = std::abs(steps[j].nosing_x - camera.x());
+      for (std::size_t i = 0; i < j; ++i) {
+        if (!linked(steps[i], steps[j])) continue;
+        const int length = chain_length[i] + 1;
+        const double distance =
+            std::min(chain_distance[i], std::abs(steps[j].nosing_x - camera.x()));
+        if (length > chain_length[j] ||
+            (length == chain_length[j] && distance < chain_distance[j])) {
+          chain_length[j] = length;
+          chain_previous[j] = static_cast<int>(i);
+          chain_distance[j] = distance;
+        }
       }
-      const std::size_t length = end - begin;
-      if (length > best_length || (length == best_length && distance < best_distance)) {
-        best_begin = begin;
-        best_length = length;
-        best_distance = distance;
+      if (chain_length[j] > chain_length[best_end] ||
+          (chain_length[j] == chain_length[best_end] &&
+           chain_distance[j] < chain_distance[best_end])) {
+        best_end = j;
       }
-      begin = end;
     }
-    std::vector<StepBuild> flight(
-        steps.begin() + static_cast<std::ptrdiff_t>(best_begin),
-        steps.begin() + static_cast<std::ptrdiff_t>(best_begin + best_length));
+    std::vector<StepBuild> flight;
+    for (int i = static_cast<int>(best_end); i >= 0;
+         i = chain_previous[static_cast<std::size_t>(i)]) {
+      flight.push_back(steps[static_cast<std::size_t>(i)]);
+    }
+    std::reverse(flight.begin(), flight.end());
     const std::size_t n = flight.size();
 
     // Rises and runs, climbing order.
