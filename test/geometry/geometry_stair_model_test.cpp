@@ -179,6 +179,24 @@ TEST(StairModel, AStrayTreadBeforeTheFlightDoesNotTurnTheStairAround) {
   EXPECT_NEAR(r.estimate.mean_rise, s.stair.rise, 0.003);
 }
 
+// A stray "tread" before the flight at a height between two steps' (a box): in height order it
+// sits between them, and the flight must not break there.
+TEST(StairModel, AStrayTreadBetweenTwoStepHeightsDoesNotCutTheFlight) {
+  Scenario s = ascendingFront(1.8, 1.6);
+  s.stray_x0 = -0.75;
+  s.stray_x1 = -0.35;
+  s.stray_y0 = 0.2;
+  s.stray_y1 = 1.0;
+  s.stray_z = 1.5 * s.stair.rise;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.direction, StairDirection::kAscending);
+  EXPECT_EQ(r.estimate.step_count, s.stair.steps);
+  EXPECT_NEAR(r.estimate.mean_rise, s.stair.rise, 0.003);
+  EXPECT_NEAR(r.estimate.mean_run, s.stair.run, 0.003);
+  EXPECT_NEAR(r.estimate.stair_pose.translation().norm(), 0.0, 0.01);
+}
+
 // Nosing lines from the image move the nosings onto the lines; the result must stay exact.
 TEST(StairModel, WithLines) {
   Scenario s = descendingFromLanding();
