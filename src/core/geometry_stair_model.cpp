@@ -781,6 +781,28 @@ struct StairModelEstimator::Impl {
     self.debug_.model_ms = watch.lap();
   }
 
+  // An end step of the chain whose rise is far from the others' is a stray surface that happens
+  // to link (a box, a ledge), not a step of the flight: real flights have uniform rises.
+  void trimFlight(std::vector<StepBuild>& flight) const {
+    while (flight.size() >= 4) {
+      std::vector<double> rises;
+      for (std::size_t i = 2; i + 1 < flight.size(); ++i) {
+        rises.push_back(flight[i].height - flight[i - 1].height);
+      }
+      const double typical = median(rises);
+      const double tolerance = std::max(0.25 * typical, 0.03);
+      const double first = flight[1].height - flight[0].height;
+      const double last = flight[flight.size() - 1].height - flight[flight.size() - 2].height;
+      if (std::abs(first - typical) > tolerance) {
+        flight.erase(flight.begin());
+      } else if (std::abs(last - typical) > tolerance) {
+        flight.pop_back();
+      } else {
+        break;
+      }
+    }
+  }
+
   void fillEstimate(const Axes& axes, int sign, StairEstimate& estimate) {
     if (steps.empty()) return;
     // The flight: the longest chain of plausible neighbours in height order (ties: the one
@@ -819,6 +841,7 @@ struct StairModelEstimator::Impl {
       flight.push_back(steps[static_cast<std::size_t>(i)]);
     }
     std::reverse(flight.begin(), flight.end());
+    trimFlight(flight);
     const std::size_t n = flight.size();
 
     // Rises and runs, climbing order.
