@@ -197,6 +197,23 @@ TEST(StairModel, AStrayTreadBetweenTwoStepHeightsDoesNotCutTheFlight) {
   EXPECT_NEAR(r.estimate.stair_pose.translation().norm(), 0.0, 0.01);
 }
 
+// A stray "tread" on the landing that links to the flight (plausible rise and run) but whose
+// rise is half the others' is no step.
+TEST(StairModel, AStrayAboveTheLandingWithAnOddRiseIsNoStep) {
+  Scenario s = ascendingFront(1.8, 1.6);
+  const double landing_nosing = s.stair.nosingX(s.stair.steps);
+  s.stray_x0 = landing_nosing + 0.30;
+  s.stray_x1 = landing_nosing + 0.60;
+  s.stray_y0 = -0.3;
+  s.stray_y1 = 0.3;
+  s.stray_z = s.stair.treadHeight(s.stair.steps) + 0.5 * s.stair.rise;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, s.stair.steps);
+  EXPECT_NEAR(r.estimate.mean_rise, s.stair.rise, 0.003);
+  EXPECT_NEAR(r.estimate.mean_run, s.stair.run, 0.003);
+}
+
 // Nosing lines from the image move the nosings onto the lines; the result must stay exact.
 TEST(StairModel, WithLines) {
   Scenario s = descendingFromLanding();
