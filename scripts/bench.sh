@@ -9,7 +9,7 @@
 # c. paper metrics of the deployed pipeline on generated data (stairnet_eval, demo model);
 # d. node end-to-end latency and throughput on the demo bag (scripts/bench_node_latency.py);
 # e. node overhead beyond the forward pass and its resident memory while it is fed
-#    NODE_MEMORY_FRAMES frames (default 5000; scripts/bench_node_resources.py, issue 5 item 8).
+#    NODE_MEMORY_FRAMES frames (default 10000; scripts/bench_node_resources.py, issue 5 item 8).
 # Writes build/bench.json (Google Benchmark), build/bench_{forward,eval,node,node_resources}.json,
 # build/bench_results.json (all of it), bench/RESULTS.md and bench/latency_histogram.png.
 # STAIRNET_BENCH_BIN_DIR overrides where the binaries are (a core-only build folder works for
@@ -109,7 +109,7 @@ to_onnx(StairNetV3(0.25, 256).eval(), 256, '$node_model', metadata(0.25, 256, 'r
   if ! (set +u && source "$ws/devel/setup.bash" &&
         /usr/bin/python3 scripts/bench_node_resources.py --bag "$bag" --model "$node_model" \
           --overhead-frames "${NODE_OVERHEAD_FRAMES:-100}" \
-          --memory-frames "${NODE_MEMORY_FRAMES:-5000}" \
+          --memory-frames "${NODE_MEMORY_FRAMES:-10000}" \
           --json build/bench_node_resources.json); then
     log=build/bench_node_resources_launch.log
     missing+=(--missing "node_resources=scripts/bench_node_resources.py failed (see $log)")

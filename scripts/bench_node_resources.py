@@ -4,7 +4,7 @@
     source build/ws/devel/setup.bash
     /usr/bin/python3 scripts/bench_node_resources.py --bag build/demo/stairs.bag \
         [--model models/stairnet_v3_demo.onnx] [--overhead-frames 100] \
-        [--memory-frames 5000] [--flood-rate 0] [--json build/bench_node_resources.json]
+        [--memory-frames 10000] [--flood-rate 0] [--json build/bench_node_resources.json]
 
 Starts its own master and `stairnet.launch` (the nodelet in its own manager), subscribes to every
 output the node builds for a robot (stair_model, tracked_stair_model, markers, riser_points,
@@ -36,8 +36,8 @@ restamped to wall-clock time as a live driver stamps them.
    it takes). VmRSS of the manager process (/proc/PID/status) is sampled every 0.25 s; reported:
    RSS after the lock-step frames (start), peak (VmHWM), end, and the slope of a least-squares
    line of RSS against frames processed over the second half of the run, per 1000 processed
-   frames (and per 1000 frames sent). `make bench` sends 5000 (NODE_MEMORY_FRAMES); 10 000 frames
-   through the network would take 20 to 50 minutes on a loaded 2-core machine: for that soak
+   frames (and per 1000 frames sent). `make bench` sends 10 000 (NODE_MEMORY_FRAMES); all
+   10 000 through the network would take 20 to 50 minutes on a 2-core machine: for that soak
    test outside `make bench`, --memory-frames 10000 --flood-rate 3 (about what the network
    takes there, so most frames are processed).
 """
@@ -353,7 +353,7 @@ def main(argv=None):
     parser.add_argument("--overhead-frames", type=int, default=100,
                         help="lock-step frames measured for the overhead")
     parser.add_argument("--warmup", type=int, default=5, help="lock-step frames not counted")
-    parser.add_argument("--memory-frames", type=int, default=5000,
+    parser.add_argument("--memory-frames", type=int, default=10000,
                         help="frames sent while the memory is sampled")
     parser.add_argument("--flood-rate", type=float, default=0.0,
                         help="frames per second in the memory phase (0: as fast as possible)")
