@@ -23,7 +23,7 @@ mkdir -p "$demo_dir" "$out_dir"
 if [ ! -f "$bag" ]; then
   echo "demo: generating the demo sequence and bag in $demo_dir"
   "$ws/devel/lib/stairnet_ros/stairnet_synth" sequence --out "$demo_dir/sequence" --frames 150 \
-    --rate 15 --seed 1
+    --rate 15 --seed 1 --direction ascending
   /usr/bin/python3 "$root/scripts/synth_to_bag.py" "$demo_dir/sequence" "$bag.part"
   mv "$bag.part" "$bag"
 fi
