@@ -348,8 +348,15 @@ bool StairTracker::tracked(StairEstimate& out, const Eigen::Vector3d& robot_posi
       best = &track;
     }
   }
-  if (best == nullptr || best->steps.empty()) return false;
+  if (best == nullptr) return false;
   const Track& track = *best;
+  // Only steps seen in min_hits detections: one odd detection (the floor labelled tread, a
+  // stray surface that linked) must not add a step for the track's whole life.
+  std::vector<int> order;
+  for (const auto& entry : track.steps) {
+    if (entry.second.hits >= params_.min_hits) order.push_back(entry.first);
+  }
+  if (order.empty()) return false;
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d climb(std::cos(track.yaw.mean), std::sin(track.yaw.mean), 0.0);
   const Eigen::Vector3d lateral = up.cross(climb);
@@ -375,8 +382,6 @@ bool StairTracker::tracked(StairEstimate& out, const Eigen::Vector3d& robot_posi
   out.width_stddev = track.width.initialised ? track.width.stddev() : kNotEstimated;
 
   // Steps in walking order: up the lattice when ascending, down it when descending.
-  std::vector<int> order;
-  for (const auto& entry : track.steps) order.push_back(entry.first);
   if (descending) std::reverse(order.begin(), order.end());
   const int first = order.front();
   const Eigen::Vector3d first_nosing = nosing(first);

@@ -276,6 +276,22 @@ TEST(StairTracker, AnOddFrameOnAStairThatIsStillSeenDoesNotReplaceIt) {
   }
 }
 
+TEST(StairTracker, AStepSeenInOneDetectionOnlyIsNotReported) {
+  const WorldStair stair;
+  std::mt19937 rng(31);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  for (int frame = 0; frame < 8; ++frame) {
+    // Frame 3 also reports a step below the flight (the floor labelled tread fits the lattice).
+    const int first = frame == 3 ? -1 : 0;
+    tracker.update(observe(stair, first, 2, 0.003, rng), 0.1 * frame, robot);
+  }
+  StairEstimate tracked;
+  ASSERT_TRUE(tracker.tracked(tracked, robot));
+  EXPECT_EQ(tracked.step_count, 3);
+  EXPECT_LT((tracked.stair_pose.translation() - stair.nosing(0)).norm(), 0.02);
+}
+
 TEST(StairTracker, DropsAnOutlierFrame) {
   const WorldStair stair;
   std::mt19937 rng(5);

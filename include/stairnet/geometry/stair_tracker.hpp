@@ -117,7 +117,8 @@ class StairTracker {
                        const Eigen::Vector3d& robot_position);
 
   // The tracked stair to report: the most recently updated confirmed track (ties: more hits),
-  // in the fixed frame; false (and `tracked` cleared) when there is none.
+  // in the fixed frame, with the steps seen in at least min_hits detections; false (and
+  // `tracked` cleared) when there is none.
   bool tracked(StairEstimate& tracked, const Eigen::Vector3d& robot_position) const;
 
   std::size_t trackCount() const { return tracks_.size(); }
