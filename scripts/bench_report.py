@@ -150,7 +150,7 @@ def forward_section(forward, lines, results):
               f"{forward['runs'][0]['repeats']} alternating rounds after one warm-up each.", "",
               "One thread each by default: on a machine shared with other jobs, PyTorch's "
               "OpenMP workers spin at barriers and multi-thread runs measure the load "
-              "(README, "Performance"); `FORWARD_THREADS=\"1 2\" make bench` adds an all-core "
+              "(README, \"Performance\"); `FORWARD_THREADS=\"1 2\" make bench` adds an all-core "
               "run.", "",
               "| Threads | Width | Input | Parameters | OpenCV DNN ms (median) | "
               "PyTorch eager ms (median) | PyTorch / OpenCV | max abs output diff |",
