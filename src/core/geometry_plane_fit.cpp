@@ -244,9 +244,14 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     candidate.offset = -candidate.normal.dot(a);
     const Eigen::Vector3f normal_f = candidate.normal.cast<float>();
     const auto offset_f = static_cast<float>(candidate.offset);
+    // The median is below the best one only if more than median_index residuals are: count
+    // first (cheap), select only for a hypothesis that wins. Same result, far fewer selects.
+    std::size_t below_best = 0;
     for (std::size_t i = 0; i < sample_.size(); ++i) {
       residuals_[i] = std::abs(normal_f.dot(points[sample_[i]]) + offset_f);
+      below_best += residuals_[i] < best_median ? 1 : 0;
     }
+    if (have_best && static_cast<std::ptrdiff_t>(below_best) <= median_index) continue;
     std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
     const float median = residuals_[median_index];
     if (!have_best || median < best_median) {
