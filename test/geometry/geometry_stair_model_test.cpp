@@ -79,6 +79,17 @@ Scenario ascendingFront(double distance = 1.5, double height = 1.0) {
   return s;
 }
 
+// The ascending view from above the flight with a stray patch: x and y ranges, height.
+Scenario withStrayTread(double x0, double x1, double y0, double y1, double z) {
+  Scenario s = ascendingFront(1.8, 1.6);
+  s.stray_x0 = x0;
+  s.stray_x1 = x1;
+  s.stray_y0 = y0;
+  s.stray_y1 = y1;
+  s.stray_z = z;
+  return s;
+}
+
 TEST(StairModel, AscendingFrontalExact) {
   const Scenario s = ascendingFront();
   const Result r = run(s);
@@ -164,12 +175,7 @@ TEST(StairModel, Stride2) {
 // A large stray "tread" between the camera and the flight, higher than the landing (a table
 // top): the flight's own surfaces still say which way it climbs.
 TEST(StairModel, AStrayTreadBeforeTheFlightDoesNotTurnTheStairAround) {
-  Scenario s = ascendingFront(1.8, 1.6);
-  s.stray_x0 = -1.3;
-  s.stray_x1 = -0.6;
-  s.stray_y0 = 0.2;
-  s.stray_y1 = 1.0;
-  s.stray_z = 0.7;
+  const Scenario s = withStrayTread(-1.3, -0.6, 0.2, 1.0, 0.7);
   const Result r = run(s);
   ASSERT_GT(r.clouds.tread.size(), 0u);
   ASSERT_TRUE(r.estimate.detected);
@@ -182,12 +188,7 @@ TEST(StairModel, AStrayTreadBeforeTheFlightDoesNotTurnTheStairAround) {
 // A stray "tread" before the flight at a height between two steps' (a box): in height order it
 // sits between them, and the flight must not break there.
 TEST(StairModel, AStrayTreadBetweenTwoStepHeightsDoesNotCutTheFlight) {
-  Scenario s = ascendingFront(1.8, 1.6);
-  s.stray_x0 = -0.75;
-  s.stray_x1 = -0.35;
-  s.stray_y0 = 0.2;
-  s.stray_y1 = 1.0;
-  s.stray_z = 1.5 * s.stair.rise;
+  const Scenario s = withStrayTread(-0.75, -0.35, 0.2, 1.0, 1.5 * TestStair().rise);
   const Result r = run(s);
   ASSERT_TRUE(r.estimate.detected);
   EXPECT_EQ(r.estimate.direction, StairDirection::kAscending);
@@ -200,13 +201,10 @@ TEST(StairModel, AStrayTreadBetweenTwoStepHeightsDoesNotCutTheFlight) {
 // A stray "tread" on the landing that links to the flight (plausible rise and run) but whose
 // rise is half the others' is no step.
 TEST(StairModel, AStrayAboveTheLandingWithAnOddRiseIsNoStep) {
-  Scenario s = ascendingFront(1.8, 1.6);
-  const double landing_nosing = s.stair.nosingX(s.stair.steps);
-  s.stray_x0 = landing_nosing + 0.30;
-  s.stray_x1 = landing_nosing + 0.60;
-  s.stray_y0 = -0.3;
-  s.stray_y1 = 0.3;
-  s.stray_z = s.stair.treadHeight(s.stair.steps) + 0.5 * s.stair.rise;
+  const TestStair stair;
+  const double landing_nosing = stair.nosingX(stair.steps);
+  const Scenario s = withStrayTread(landing_nosing + 0.30, landing_nosing + 0.60, -0.3, 0.3,
+                                    stair.treadHeight(stair.steps) + 0.5 * stair.rise);
   const Result r = run(s);
   ASSERT_TRUE(r.estimate.detected);
   EXPECT_EQ(r.estimate.step_count, s.stair.steps);
