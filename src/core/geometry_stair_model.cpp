@@ -158,10 +158,6 @@ struct StairModelEstimator::Impl {
   std::vector<Surface> treads;
   std::vector<Surface> risers;
   std::vector<StepBuild> steps;
-  // Longest-chain search over `steps`: per step, the best chain ending there.
-  std::vector<int> chain_length;
-  std::vector<int> chain_previous;
-  std::vector<double> chain_distance;
 
   Impl(StairModelEstimator& estimator, const StairObservation& obs)
       : self(estimator),
@@ -417,9 +413,6 @@ struct StairModelEstimator::Impl {
     return axis;
   }
 
-  // +1 when the axis points upstairs. Treads at two or more heights decide (height grows
-  // upstairs); else visible risers (they face downstairs, and the riser axis already points
-  // away from them); else unknown (0).
   // +1 when the stair climbs along +axis, -1 along -axis, 0 when unknown. Every pair of
   // surfaces (treads and risers) at clearly different heights votes with the sign of its
   // (position along the axis) x (height) difference, weighted by the smaller one's inliers: a
@@ -446,6 +439,8 @@ struct StairModelEstimator::Impl {
       }
     }
     if (vote != 0.0) return vote > 0.0 ? 1 : -1;
+    // No pair at different heights: visible risers face downstairs, and the riser axis already
+    // points away from them.
     return axis_from_risers ? 1 : 0;
   }
 
@@ -810,18 +805,18 @@ struct StairModelEstimator::Impl {
     // stray fragment at a height between two steps'), so that one stray does not cut the
     // flight in two; leaving out a real step would make the chain shorter.
     const Eigen::Vector3d camera = axes.toFrame(camera_centre);
+    // Per step, the best chain ending there: its length, previous step and distance.
     const std::size_t count = steps.size();
-    chain_length.assign(count, 1);
-    chain_previous.assign(count, -1);
-    chain_distance.resize(count);
+    std::vector<int> chain_length(count, 1), chain_previous(count, -1);
+    std::vector<double> chain_distance(count);
     std::size_t best_end = 0;
     for (std::size_t j = 0; j < count; ++j) {
-      chain_distance[j] = std::abs(steps[j].nosing_x - camera.x());
+      const double own_distance = std::abs(steps[j].nosing_x - camera.x());
+      chain_distance[j] = own_distance;
       for (std::size_t i = 0; i < j; ++i) {
         if (!linked(steps[i], steps[j])) continue;
         const int length = chain_length[i] + 1;
-        const double distance =
-            std::min(chain_distance[i], std::abs(steps[j].nosing_x - camera.x()));
+        const double distance = std::min(chain_distance[i], own_distance);
         if (length > chain_length[j] ||
             (length == chain_length[j] && distance < chain_distance[j])) {
           chain_length[j] = length;

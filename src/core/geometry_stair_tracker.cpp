@@ -24,6 +24,19 @@ Eigen::Vector2d climbDirection2d(const StairEstimate& estimate) {
 
 double finiteOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
 
+// Yaw of an estimate's climbing direction about the fixed frame's z.
+double climbYaw(const StairEstimate& estimate) {
+  const Eigen::Vector2d climb = climbDirection2d(estimate);
+  return std::atan2(climb.y(), climb.x());
+}
+
+// The estimate's lowest step (lattice step 0 of a track it starts). Needs a step.
+const StairStepEstimate& lowestStep(const StairEstimate& estimate) {
+  return *std::min_element(
+      estimate.steps.begin(), estimate.steps.end(),
+      [](const StairStepEstimate& a, const StairStepEstimate& b) { return a.height < b.height; });
+}
+
 }  // namespace
 
 double ScalarKalman::normalisedInnovation(double value, double value_variance) const {
@@ -89,7 +102,7 @@ void StairTracker::predict(Track& track, double time) const {
 StairTracker::LatticeFit StairTracker::fitLattice(const Track& track,
                                                   const StairEstimate& detection) const {
   LatticeFit fit;
-  const double yaw = std::atan2(climbDirection2d(detection).y(), climbDirection2d(detection).x());
+  const double yaw = climbYaw(detection);
   if (std::abs(wrapAngle(yaw - track.yaw.mean)) > params_.max_yaw_difference_deg * kDegree) {
     return fit;
   }
@@ -129,11 +142,8 @@ StairTracker::LatticeFit StairTracker::fitLattice(const Track& track,
 }
 
 const StairTracker::Track* StairTracker::trackUnder(const StairEstimate& detection) const {
-  const auto lowest = std::min_element(
-      detection.steps.begin(), detection.steps.end(),
-      [](const StairStepEstimate& a, const StairStepEstimate& b) { return a.height < b.height; });
-  const Eigen::Vector2d detection_climb = climbDirection2d(detection);
-  const double detection_yaw = std::atan2(detection_climb.y(), detection_climb.x());
+  const Eigen::Vector2d lowest = lowestStep(detection).nosingCentre().head<2>();
+  const double detection_yaw = climbYaw(detection);
   const Track* found = nullptr;
   for (const Track& track : tracks_) {
     if (track.hits < params_.min_hits || track.steps.empty()) continue;
@@ -143,7 +153,7 @@ const StairTracker::Track* StairTracker::trackUnder(const StairEstimate& detecti
     }
     const Eigen::Vector2d climb(std::cos(track.yaw.mean), std::sin(track.yaw.mean));
     const Eigen::Vector2d lateral(-climb.y(), climb.x());
-    const Eigen::Vector2d offset = lowest->nosingCentre().head<2>() - track.xy.mean;
+    const Eigen::Vector2d offset = lowest - track.xy.mean;
     const double run = track.run.mean;
     const double along_low = (track.steps.begin()->first - 1) * run;
     const double along_high = (track.steps.rbegin()->first + 1) * run;
@@ -176,24 +186,21 @@ void StairTracker::start(const StairEstimate& detection, double time) {
   track.id = next_id_++;
   if (const Track* under = trackUnder(detection)) track.supersedes = under->id;
   track.created = track.last_update = track.last_predict = time;
-  const Eigen::Vector2d climb = climbDirection2d(detection);
-  track.yaw.reset(std::atan2(climb.y(), climb.x()), square(params_.yaw_stddev_deg * kDegree));
+  track.yaw.reset(climbYaw(detection), square(params_.yaw_stddev_deg * kDegree));
   track.rise.reset(detection.mean_rise, square(std::max(finiteOr(detection.mean_rise_stddev, 0.0),
                                                         params_.min_parameter_stddev)));
   track.run.reset(detection.mean_run, square(std::max(finiteOr(detection.mean_run_stddev, 0.0),
                                                       params_.min_parameter_stddev)));
   // Lattice step 0 is the detection's lowest step.
-  const auto lowest = std::min_element(
-      detection.steps.begin(), detection.steps.end(),
-      [](const StairStepEstimate& a, const StairStepEstimate& b) { return a.height < b.height; });
-  const Eigen::Vector3d origin = lowest->nosingCentre();
+  const StairStepEstimate& lowest = lowestStep(detection);
+  const Eigen::Vector3d origin = lowest.nosingCentre();
   const double variance = square(params_.min_position_stddev);
   track.xy.reset(origin.head<2>(), variance);
   track.z.reset(origin.z(), variance);
   LatticeFit fit;
   for (const StairStepEstimate& step : detection.steps) {
     fit.lattice.push_back(
-        static_cast<int>(std::lround((step.height - lowest->height) / detection.mean_rise)));
+        static_cast<int>(std::lround((step.height - lowest.height) / detection.mean_rise)));
   }
   fit.valid = true;
   // The first detection initialises every filter (fuse skips the already-set ones' update).
@@ -222,8 +229,7 @@ void StairTracker::fuse(Track& track, const StairEstimate& detection, const Latt
   if (detection.direction == StairDirection::kDescending) ++track.descending_votes;
 
   if (!first) {
-    const Eigen::Vector2d climb = climbDirection2d(detection);
-    const double yaw = std::atan2(climb.y(), climb.x());
+    const double yaw = climbYaw(detection);
     // The filter's mean is continuous: measure the yaw relative to it.
     const double unwrapped = track.yaw.mean + wrapAngle(yaw - track.yaw.mean);
     track.yaw.update(unwrapped, square(params_.yaw_stddev_deg * kDegree));
