@@ -184,13 +184,22 @@ std::uint32_t StairTracker::inheritId(std::size_t index) {
 void StairTracker::start(const StairEstimate& detection, double time) {
   Track track;
   track.id = next_id_++;
-  if (const Track* under = trackUnder(detection)) track.supersedes = under->id;
   track.created = track.last_update = track.last_predict = time;
-  track.yaw.reset(climbYaw(detection), square(params_.yaw_stddev_deg * kDegree));
-  track.rise.reset(detection.mean_rise, square(std::max(finiteOr(detection.mean_rise_stddev, 0.0),
+  if (const Track* under = trackUnder(detection)) {
+    // The same stair, re-anchored: its shape carries over (only where its steps are was wrong),
+    // so the published geometry does not jump when this track takes over the id.
+    track.supersedes = under->id;
+    track.yaw = under->yaw;
+    track.rise = under->rise;
+    track.run = under->run;
+    track.width = under->width;
+  } else {
+    track.yaw.reset(climbYaw(detection), square(params_.yaw_stddev_deg * kDegree));
+    track.rise.reset(detection.mean_rise, square(std::max(finiteOr(detection.mean_rise_stddev, 0.0),
+                                                          params_.min_parameter_stddev)));
+    track.run.reset(detection.mean_run, square(std::max(finiteOr(detection.mean_run_stddev, 0.0),
                                                         params_.min_parameter_stddev)));
-  track.run.reset(detection.mean_run, square(std::max(finiteOr(detection.mean_run_stddev, 0.0),
-                                                      params_.min_parameter_stddev)));
+  }
   // Lattice step 0 is the detection's lowest step.
   const StairStepEstimate& lowest = lowestStep(detection);
   const Eigen::Vector3d origin = lowest.nosingCentre();
@@ -203,7 +212,7 @@ void StairTracker::start(const StairEstimate& detection, double time) {
         static_cast<int>(std::lround((step.height - lowest.height) / detection.mean_rise)));
   }
   fit.valid = true;
-  // The first detection initialises every filter (fuse skips the already-set ones' update).
+  // The first detection initialises the position (and a new stair's shape): fuse skips those.
   tracks_.push_back(track);
   fuse(tracks_.back(), detection, fit, time);
 }

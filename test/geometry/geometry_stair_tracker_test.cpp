@@ -254,6 +254,37 @@ TEST(StairTracker, AStairFirstSeenWrongKeepsItsIdWhenTheBetterEstimateReplacesIt
   EXPECT_LT((tracked.stair_pose.translation() - stair.nosing(0)).norm(), 0.02);
 }
 
+TEST(StairTracker, TheHandOverToABetterPlacedTrackKeepsTheStairsShape) {
+  const WorldStair stair;
+  const WorldStair first_guess = halfAStepOff(stair);
+  // Close to the stair the detections underestimate the rise by 2 cm (the network's masks
+  // there): the re-anchored track must not make the published rise jump by that much.
+  WorldStair close_view = stair;
+  close_view.rise -= 0.02;
+  std::mt19937 rng(29);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  StairEstimate tracked;
+  for (int frame = 0; frame < 10; ++frame) {
+    tracker.update(observe(first_guess, 0, 2, 0.003, rng), 0.1 * frame, robot);
+  }
+  ASSERT_TRUE(tracker.tracked(tracked, robot));
+  const std::uint32_t id = tracked.stair_id;
+  double previous_rise = tracked.mean_rise;
+  for (int frame = 10; frame < 20; ++frame) {
+    StairEstimate seen = observe(stair, 0, 2, 0.003, rng);
+    seen.mean_rise = close_view.rise;
+    tracker.update(seen, 0.1 * frame, robot);
+    ASSERT_TRUE(tracker.tracked(tracked, robot));
+    EXPECT_EQ(tracked.stair_id, id) << "frame " << frame;
+    EXPECT_LT(std::abs(tracked.mean_rise - previous_rise), 0.005) << "frame " << frame;
+    previous_rise = tracked.mean_rise;
+  }
+  // The hand-over happened: the published stair is where the detections put it.
+  EXPECT_EQ(tracker.trackCount(), 1u);
+  EXPECT_LT((tracked.stair_pose.translation() - stair.nosing(0)).norm(), 0.02);
+}
+
 TEST(StairTracker, AnOddFrameOnAStairThatIsStillSeenDoesNotReplaceIt) {
   const WorldStair stair;
   const WorldStair odd = halfAStepOff(stair);
