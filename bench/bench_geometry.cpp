@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/geometry/stair_surface_filter.hpp"
 #include "stairnet/surface_cloud.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/scene_parameters.hpp"
@@ -55,8 +56,8 @@ void runStairModel(benchmark::State& state, bool descending) {
   const double iterations = static_cast<double>(state.iterations());
   state.counters["segment_ms"] = segment_ms / iterations;
   state.counters["model_ms"] = model_ms / iterations;
-  state.counters["points"] = static_cast<double>(fixture.clouds.tread.size() +
-                                                 fixture.clouds.riser.size());
+  state.counters["points"] =
+      static_cast<double>(fixture.clouds.tread.size() + fixture.clouds.riser.size());
   state.counters["steps"] = estimate.step_count;
 }
 
@@ -65,6 +66,30 @@ BENCHMARK(BM_StairModel640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_StairModel640x480Descending(benchmark::State& state) { runStairModel(state, true); }
 BENCHMARK(BM_StairModel640x480Descending)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The cloud filter after the model (the node's filter_clouds): every riser/tread point checked
+// against the frame's stair surfaces. Each iteration filters a fresh copy of the clouds (the
+// copy is not timed).
+void BM_StairSurfaceFilter640x480(benchmark::State& state) {
+  GeometryFixture fixture(static_cast<int>(state.range(0)), false);
+  StairModelEstimator estimator;
+  StairEstimate estimate;
+  estimator.estimate(fixture.observation, estimate);
+  StairSurfaceFilter filter;
+  SurfaceClouds clouds = fixture.clouds;
+  filter.apply(estimate, fixture.observation.target_from_camera, clouds);  // warm the buffers
+  for (auto _ : state) {
+    state.PauseTiming();
+    clouds = fixture.clouds;
+    state.ResumeTiming();
+    filter.apply(estimate, fixture.observation.target_from_camera, clouds);
+    benchmark::DoNotOptimize(clouds.tread.size());
+  }
+  state.counters["points_in"] =
+      static_cast<double>(fixture.clouds.tread.size() + fixture.clouds.riser.size());
+  state.counters["points_out"] = static_cast<double>(clouds.tread.size() + clouds.riser.size());
+}
+BENCHMARK(BM_StairSurfaceFilter640x480)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace stairnet

@@ -1,10 +1,11 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
-#include <opencv2/core.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <opencv2/core.hpp>
 
 #include "stairnet/camera_intrinsics.hpp"
 #include "stairnet/letterbox.hpp"
@@ -24,6 +25,13 @@ struct CloudParams {
   bool with_color = true;
 };
 
+// Point colours of clouds coloured by class: risers red, treads blue, as the paper draws them.
+struct ClassColor {
+  std::uint8_t r, g, b;
+};
+constexpr ClassColor kRiserColor = {255, 0, 0};
+constexpr ClassColor kTreadColor = {0, 0, 255};
+
 // One cloud per surface class, in the depth camera's optical frame (x right, y down, z forward),
 // with the pixel each point came from.
 struct SurfaceClouds {
@@ -31,6 +39,8 @@ struct SurfaceClouds {
   SurfaceCloud tread;
   std::vector<cv::Point> riser_pixels;
   std::vector<cv::Point> tread_pixels;
+  // Points coloured by class (CloudParams::with_color off, or no image) rather than the image.
+  bool colored_by_class = false;
 
   void clear();
 };

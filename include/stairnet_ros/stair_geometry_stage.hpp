@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/geometry/stair_surface_filter.hpp"
 #include "stairnet/geometry/stair_tracker.hpp"
 #include "stairnet/pipeline.hpp"
 #include "stairnet_ros/StairModel.h"
@@ -31,6 +32,11 @@ struct StairGeometryParams {
   double imu_time_constant = 0.5;
   double imu_max_age = 1.0;
   bool track = true;
+  // Riser/tread clouds keep only the points on the frame's 3D stair surfaces (mask edge errors
+  // and stray patches dropped or moved to the right class); frames without a stair keep the
+  // mask's points.
+  bool filter_clouds = true;
+  stairnet::StairSurfaceFilterParams surface_filter;
   stairnet::StairModelParams model;
   stairnet::StairTrackerParams tracker;
 };
@@ -76,6 +82,10 @@ class StairGeometryStage {
                const std_msgs::Header& camera_header, StairModel& model,
                visualization_msgs::MarkerArray* markers, StairModel* tracked);
 
+  // After process(): keeps the points of `clouds` (the frame's, depth optical frame) that lie
+  // on the frame's stair (StairSurfaceFilter). Returns false, clouds unchanged, when filtering
+  // is off or the frame had no stair.
+  bool filterClouds(stairnet::SurfaceClouds& clouds);
   // The last frame's gravity source, tracking state and geometry timing.
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) const;
 
@@ -85,6 +95,8 @@ class StairGeometryStage {
   StairGeometryParams params_;
   std::shared_ptr<tf2_ros::Buffer> tf_;
   stairnet::StairModelEstimator estimator_;
+  stairnet::StairSurfaceFilter surface_filter_;
+  Eigen::Isometry3d target_from_camera_ = Eigen::Isometry3d::Identity();  // the last frame's
   stairnet::StairTracker tracker_;
   stairnet::StairEstimate estimate_;
   stairnet::StairEstimate tracked_;

@@ -503,10 +503,15 @@ struct StairModelEstimator::Impl {
       for (std::size_t t = 0; t < treads.size(); ++t) {
         const Surface& tread = treads[t];
         const double dz = std::abs(riser.high_edge.value - tread.position);
-        const double dx =
-            tread.low_edge.valid ? std::abs(riser.position - tread.low_edge.value) : tolerance;
-        if (dz <= tolerance && dx <= tolerance) {
-          pairs.emplace_back(dz + dx, static_cast<int>(t), static_cast<int>(r));
+        // How far the tread's visible front lies off the riser: up to the setback limit when
+        // one mask took the other's edge (the riser's the tread's front, or the tread's the
+        // riser's top, which re-projected onto the tread plane lands in front of the riser).
+        const double setback = tread.low_edge.valid ? tread.low_edge.value - riser.position : 0.0;
+        const bool in_front_of_back =
+            !tread.high_edge.valid || riser.position < tread.high_edge.value - tolerance;
+        if (dz <= tolerance && std::abs(setback) <= std::max(tolerance, params.max_tread_setback) &&
+            in_front_of_back) {
+          pairs.emplace_back(dz + std::abs(setback), static_cast<int>(t), static_cast<int>(r));
         }
       }
     }
@@ -523,12 +528,24 @@ struct StairModelEstimator::Impl {
 
     // Nosing overhang (riser set back behind the nosing) and tread-board thickness (riser top
     // below the tread), from the matched pairs; applied to risers seen without their tread.
+    // A tread front farther from its riser than the match distance is no nosing: a mask took
+    // the edge.
+    std::vector<bool> front_is_nosing(treads.size(), true);
+    for (std::size_t t = 0; t < treads.size(); ++t) {
+      const int r = riser_of_tread[t];
+      if (r >= 0 && treads[t].low_edge.valid) {
+        front_is_nosing[t] = std::abs(treads[t].low_edge.value -
+                                      risers[static_cast<std::size_t>(r)].position) <= tolerance;
+      }
+    }
     std::vector<double> overhangs, thicknesses;
     for (std::size_t t = 0; t < treads.size(); ++t) {
       const int r = riser_of_tread[t];
       if (r < 0) continue;
       const Surface& riser = risers[static_cast<std::size_t>(r)];
-      if (treads[t].low_edge.real()) overhangs.push_back(riser.position - treads[t].low_edge.value);
+      if (treads[t].low_edge.real() && front_is_nosing[t]) {
+        overhangs.push_back(riser.position - treads[t].low_edge.value);
+      }
       if (riser.high_edge.real()) thicknesses.push_back(treads[t].position - riser.high_edge.value);
     }
     // The overhang's uncertainty: a grazing tread edge of one pair, shrinking with more pairs;
@@ -537,7 +554,7 @@ struct StairModelEstimator::Impl {
     if (!overhangs.empty()) {
       double edge_variance = 0.0;
       for (std::size_t t = 0; t < treads.size(); ++t) {
-        if (riser_of_tread[t] >= 0 && treads[t].low_edge.real()) {
+        if (riser_of_tread[t] >= 0 && treads[t].low_edge.real() && front_is_nosing[t]) {
           edge_variance += std::pow(treads[t].low_edge.stddev, 2);
         }
       }
@@ -556,7 +573,7 @@ struct StairModelEstimator::Impl {
       // Nosing: the tread's front edge and the riser's plane less the overhang, by inverse
       // variance (a tread seen at a grazing angle has a coarse edge, a riser a sharp plane).
       double sum = 0.0, weights = 0.0;
-      if (tread.low_edge.real()) {
+      if (tread.low_edge.real() && front_is_nosing[t]) {
         const double var = std::pow(std::max(tread.low_edge.stddev, 1e-4), 2);
         sum += tread.low_edge.value / var;
         weights += 1.0 / var;

@@ -1,6 +1,7 @@
 #include "stairnet/geometry/stair_tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -37,6 +38,25 @@ const StairStepEstimate& lowestStep(const StairEstimate& estimate) {
       [](const StairStepEstimate& a, const StairStepEstimate& b) { return a.height < b.height; });
 }
 
+// Whether the sideways extent of `steps`' nosings (their endpoints where known, else their
+// centres), measured from `origin` along `lateral`, overlaps [-reach, reach]: a view close to a
+// wide stair sees only part of its nosings, whose centres then lie off the stair's centre.
+template <typename Steps>
+bool overlapsSideways(const Steps& steps, const Eigen::Vector2d& origin,
+                      const Eigen::Vector2d& lateral, double reach) {
+  double low = std::numeric_limits<double>::infinity();
+  double high = -low;
+  for (const StairStepEstimate& step : steps) {
+    for (const Eigen::Vector3d& end : {step.nosing_start, step.nosing_end, step.nosingCentre()}) {
+      if (!end.allFinite()) continue;
+      const double offset = (end.head<2>() - origin).dot(lateral);
+      low = std::min(low, offset);
+      high = std::max(high, offset);
+    }
+  }
+  return low <= high && high >= -reach && low <= reach;
+}
+
 }  // namespace
 
 double ScalarKalman::normalisedInnovation(double value, double value_variance) const {
@@ -69,10 +89,19 @@ void PlanarKalman::updateAlong(const Eigen::Vector2d& direction, double value,
 bool ScalarKalman::gatedUpdate(double value, double value_variance, double gate_sigmas,
                                int max_rejections) {
   if (!std::isfinite(value) || !(value_variance > 0.0)) return false;
-  if (initialised && normalisedInnovation(value, value_variance) > gate_sigmas &&
-      rejected_in_row < max_rejections) {
-    ++rejected_in_row;
-    return false;
+  if (initialised && normalisedInnovation(value, value_variance) > gate_sigmas) {
+    if (rejected_in_row < max_rejections) {
+      ++rejected_in_row;
+      return false;
+    }
+    // Disagreement that persists: fused as if it were exactly at the gate (a Huber-type
+    // update), so the filter walks towards it by a bounded step per measurement instead of
+    // jumping. If the filter had it wrong it gets there in a few frames; a run of bad
+    // measurements moves it little.
+    const double innovation = value - mean;
+    update(value, std::max(value_variance,
+                           innovation * innovation / (gate_sigmas * gate_sigmas) - variance));
+    return true;
   }
   rejected_in_row = 0;
   update(value, value_variance);
@@ -111,7 +140,6 @@ StairTracker::LatticeFit StairTracker::fitLattice(const Track& track,
   const double run = track.run.mean;
   const double rise = track.rise.mean;
   std::vector<double> run_residuals, rise_residuals;
-  double lateral_sum = 0.0;
   for (const StairStepEstimate& step : detection.steps) {
     const Eigen::Vector3d centre = step.nosingCentre();
     const Eigen::Vector2d offset = centre.head<2>() - track.xy.mean;
@@ -123,7 +151,6 @@ StairTracker::LatticeFit StairTracker::fitLattice(const Track& track,
     fit.lattice.push_back(k);
     run_residuals.push_back(std::abs(along - k * run) / run);
     rise_residuals.push_back(std::abs(height - k * rise) / rise);
-    lateral_sum += offset.dot(lateral);
   }
   if (fit.lattice.empty()) return fit;
   // Medians: one badly placed step does not break the association (it is gated when fused).
@@ -133,11 +160,11 @@ StairTracker::LatticeFit StairTracker::fitLattice(const Track& track,
   };
   fit.run_residual = median(run_residuals);
   fit.rise_residual = median(rise_residuals);
-  fit.lateral_offset = lateral_sum / static_cast<double>(detection.steps.size());
   const double half_width = 0.5 * finiteOr(track.width.mean, 1.0);
   fit.valid = fit.run_residual <= params_.max_lattice_run_fraction &&
               fit.rise_residual <= params_.max_lattice_rise_fraction &&
-              std::abs(fit.lateral_offset) <= half_width + params_.lateral_margin;
+              overlapsSideways(detection.steps, track.xy.mean, lateral,
+                               half_width + params_.lateral_margin);
   return fit;
 }
 
@@ -160,7 +187,8 @@ const StairTracker::Track* StairTracker::trackUnder(const StairEstimate& detecti
     const double along = offset.dot(climb);
     const double half_width = 0.5 * finiteOr(track.width.mean, 1.0);
     if (along >= along_low && along <= along_high &&
-        std::abs(offset.dot(lateral)) <= half_width + params_.lateral_margin &&
+        overlapsSideways(std::array<StairStepEstimate, 1>{lowestStep(detection)}, track.xy.mean,
+                         lateral, half_width + params_.lateral_margin) &&
         (found == nullptr || track.hits > found->hits)) {
       found = &track;
     }
@@ -177,18 +205,30 @@ std::uint32_t StairTracker::inheritId(std::size_t index) {
   const std::uint32_t id = track.supersedes;
   track.id = id;
   track.supersedes = 0;
+  // The old track's detections are evidence for this stair too: the id's track keeps its
+  // standing against younger duplicates.
+  if (old != tracks_.end()) track.hits += old->hits;
   if (old != tracks_.end()) tracks_.erase(old);  // invalidates `track`
   return id;
 }
 
-void StairTracker::start(const StairEstimate& detection, double time) {
+bool StairTracker::start(const StairEstimate& detection, double time) {
   Track track;
+  const Track* under = trackUnder(detection);
+  // On a known stair, a detection whose rise disagrees with it is a bad detection (close to a
+  // stair the masks halve the rise), not the stair measured better: no track of its own.
+  if (under != nullptr && std::abs(detection.mean_rise - under->rise.mean) >
+                              params_.max_lattice_rise_fraction * under->rise.mean) {
+    return false;
+  }
   track.id = next_id_++;
   track.created = track.last_update = track.last_predict = time;
-  if (const Track* under = trackUnder(detection)) {
+  if (under != nullptr) {
     // The same stair, re-anchored: its shape carries over (only where its steps are was wrong),
-    // so the published geometry does not jump when this track takes over the id.
+    // so the published geometry does not jump when this track takes over the id; the shape is
+    // settled, so outlying detections are gated from the start.
     track.supersedes = under->id;
+    track.shape_settled = true;
     track.yaw = under->yaw;
     track.rise = under->rise;
     track.run = under->run;
@@ -215,11 +255,12 @@ void StairTracker::start(const StairEstimate& detection, double time) {
   // The first detection initialises the position (and a new stair's shape): fuse skips those.
   tracks_.push_back(track);
   fuse(tracks_.back(), detection, fit, time);
+  return true;
 }
 
 void StairTracker::fuse(Track& track, const StairEstimate& detection, const LatticeFit& fit,
                         double time) {
-  const bool settled = track.hits >= params_.min_hits;
+  const bool settled = track.hits >= params_.min_hits || track.shape_settled;
   const double gate = params_.outlier_gate_sigmas;
   const auto gated_update = [&](ScalarKalman& filter, double value, double stddev) {
     if (!std::isfinite(value)) return;
@@ -343,7 +384,7 @@ std::uint32_t StairTracker::update(const StairEstimate& detection, double time,
   }
   // A new stair needs a run to lay its lattice out: at least two steps.
   if (!std::isfinite(detection.mean_run) || detection.mean_run <= 0.0) return 0;
-  start(detection, time);
+  if (!start(detection, time)) return 0;
   return inheritId(tracks_.size() - 1);
 }
 
@@ -382,7 +423,8 @@ bool StairTracker::tracked(StairEstimate& out, const Eigen::Vector3d& robot_posi
 
   out.detected = true;
   out.gravity_aligned = true;
-  out.stair_id = track.id;
+  // A track that started on a stair is that stair: it reports its id before taking it over.
+  out.stair_id = track.supersedes != 0 ? track.supersedes : track.id;
   out.direction = track.descending_votes > track.ascending_votes ? StairDirection::kDescending
                                                                  : StairDirection::kAscending;
   const bool descending = out.direction == StairDirection::kDescending;

@@ -20,13 +20,7 @@ void finishCloud(SurfaceCloud& cloud) {
   cloud.is_dense = true;  // invalid depth never makes a point, so no NaN points
 }
 
-struct RgbColor {
-  std::uint8_t r, g, b;
-};
-
-// Risers red and treads blue, as the paper draws them.
-constexpr RgbColor kRiserColor = {255, 0, 0};
-constexpr RgbColor kTreadColor = {0, 0, 255};
+using RgbColor = ClassColor;
 
 // Where point colours come from; a template parameter so that the per-pixel loop has no
 // colour-mode branches.
@@ -175,6 +169,7 @@ void SurfaceCloudBuilder::build(const cv::Mat& class_mask, const cv::Mat& depth,
   } else {
     backProjectWithColor<float>(source, class_mask, depth, color, camera, params_, clouds);
   }
+  clouds.colored_by_class = source == ColorSource::kClass;
   finishCloud(clouds.riser);
   finishCloud(clouds.tread);
 }

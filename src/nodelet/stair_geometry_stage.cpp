@@ -75,6 +75,7 @@ StairGeometryParams readStairGeometryParams(const ros::NodeHandle& nh) {
   nh.param("imu_time_constant", p.imu_time_constant, p.imu_time_constant);
   nh.param("imu_max_age", p.imu_max_age, p.imu_max_age);
   nh.param("track_stairs", p.track, p.track);
+  nh.param("filter_clouds", p.filter_clouds, p.filter_clouds);
   nh.param("min_rise", p.model.min_rise, p.model.min_rise);
   nh.param("max_rise", p.model.max_rise, p.model.max_rise);
   nh.param("min_run", p.model.min_run, p.model.min_run);
@@ -104,6 +105,7 @@ StairGeometryStage::StairGeometryStage(StairGeometryParams params,
     : params_(std::move(params)),
       tf_(std::move(tf)),
       estimator_(params_.model),
+      surface_filter_(params_.surface_filter),
       tracker_(params_.tracker) {}
 
 void StairGeometryStage::imuCallback(const sensor_msgs::ImuConstPtr& imu) {
@@ -187,6 +189,7 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   observation.gravity = geometry.gravity;
   observation.gravity_aligned = geometry.source != GravitySource::kNone;
   estimator_.estimate(observation, estimate_);
+  target_from_camera_ = geometry.target_from_camera;
 
   // The whole message moves into the geometry's frame (lines' 3D endpoints too) and carries the
   // image's stamp.
@@ -242,6 +245,11 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   last_geometry_ms_ = watch.lap();
   ++frames_;
   return have_tracked;
+}
+
+bool StairGeometryStage::filterClouds(stairnet::SurfaceClouds& clouds) {
+  return params_.enabled && params_.filter_clouds &&
+         surface_filter_.apply(estimate_, target_from_camera_, clouds);
 }
 
 void StairGeometryStage::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) const {

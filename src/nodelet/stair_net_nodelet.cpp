@@ -494,15 +494,6 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
     markers = boost::make_shared<visualization_msgs::MarkerArray>();
     buildLineMarkers(detection_.lines, depth_lookup_, header, params_.markers, *markers);
   }
-  boost::shared_ptr<sensor_msgs::PointCloud2> riser_cloud, tread_cloud;
-  if (with_depth && riser_pub_.getNumSubscribers() > 0) {
-    riser_cloud = boost::make_shared<sensor_msgs::PointCloud2>();
-    toPointCloud2(detection_.clouds.riser, publish_color_, header, *riser_cloud);
-  }
-  if (with_depth && tread_pub_.getNumSubscribers() > 0) {
-    tread_cloud = boost::make_shared<sensor_msgs::PointCloud2>();
-    toPointCloud2(detection_.clouds.tread, publish_color_, header, *tread_cloud);
-  }
   sensor_msgs::ImagePtr debug_image;
   if (debug_pub_.getNumSubscribers() > 0) {
     debug_image = boost::make_shared<sensor_msgs::Image>();
@@ -540,10 +531,27 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
                             markers.get(), tracked.get())) {
       tracked.reset();
     }
+    // The published clouds: the points on the stair's surfaces when there is a stair.
+    if (geometry_->filterClouds(detection_.clouds)) {
+      model->riser_point_count = static_cast<std::uint32_t>(detection_.clouds.riser.size());
+      model->tread_point_count = static_cast<std::uint32_t>(detection_.clouds.tread.size());
+    }
     const double geometry_ms = node_clock.lap();
     node_ms += geometry_ms;
     model->postprocess_ms += static_cast<float>(geometry_ms);
   }
+  boost::shared_ptr<sensor_msgs::PointCloud2> riser_cloud, tread_cloud;
+  if (with_depth && riser_pub_.getNumSubscribers() > 0) {
+    riser_cloud = boost::make_shared<sensor_msgs::PointCloud2>();
+    toPointCloud2(detection_.clouds.riser, publish_color_, header, *riser_cloud);
+  }
+  if (with_depth && tread_pub_.getNumSubscribers() > 0) {
+    tread_cloud = boost::make_shared<sensor_msgs::PointCloud2>();
+    toPointCloud2(detection_.clouds.tread, publish_color_, header, *tread_cloud);
+  }
+  const double cloud_ms = node_clock.lap();
+  node_ms += cloud_ms;
+  model->postprocess_ms += static_cast<float>(cloud_ms);
   model->overhead_cpu_ms =
       static_cast<float>(std::max(0.0, node_cpu.lap() - detection_.timings.inference_cpu_ms));
 

@@ -24,6 +24,31 @@ TEST(ScalarKalman, FusesByInverseVariance) {
   EXPECT_NEAR(filter.normalisedInnovation(4.0 + 3.0, 2.0 / 3.0), 3.0 / std::sqrt(3.0), 1e-12);
 }
 
+TEST(ScalarKalman, PersistentOutliersPullByABoundedStep) {
+  ScalarKalman filter;
+  filter.reset(0.16, 1e-6);  // a settled rise: 1 mm
+  // 4 sigma gate, 3 rejections: the first three far measurements are dropped...
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(filter.gatedUpdate(0.08, 1.6e-5, 4.0, 3));
+  EXPECT_DOUBLE_EQ(filter.mean, 0.16);
+  // ... the next is fused as if it lay on the gate: innovation^2 / 16 = 4e-4 total variance,
+  // gain 1e-6 / 4e-4, step 0.08 * 0.0025 = 0.2 mm (a plain update would move 0.16 / 17 = 4.7 mm).
+  EXPECT_TRUE(filter.gatedUpdate(0.08, 1.6e-5, 4.0, 3));
+  EXPECT_NEAR(filter.mean, 0.16 - 0.08 * 1e-6 / 4e-4, 1e-9);
+  // A filter that had it wrong still gets there: measurements at 0.17 with 4 mm noise, the
+  // filter's variance growing as a tracked stair's does between frames.
+  ScalarKalman wrong;
+  wrong.reset(0.13, 4e-6);
+  int frames = 0;
+  while (std::abs(wrong.mean - 0.17) > 0.005 && frames < 100) {
+    wrong.predict(1e-6, 0.1);
+    const double before = wrong.mean;
+    wrong.gatedUpdate(0.17, 1.6e-5, 4.0, 3);
+    EXPECT_LT(std::abs(wrong.mean - before), 0.01) << "frame " << frames;
+    ++frames;
+  }
+  EXPECT_LT(frames, 30);
+}
+
 TEST(PlanarKalman, UpdatesOnlyAlongTheMeasuredDirection) {
   PlanarKalman filter;
   filter.reset(Eigen::Vector2d(1.0, 1.0), 1.0);
@@ -109,6 +134,16 @@ WorldStair halfAStepOff(const WorldStair& stair) {
   WorldStair off = stair;
   off.origin += 0.5 * stair.run * stair.climb() + Eigen::Vector3d(0.0, 0.0, 0.5 * stair.rise);
   return off;
+}
+
+// Feeds `frames` detections of steps 0-2 of `stair`, 0.1 s apart from t = 0; the id it got.
+std::uint32_t establish(StairTracker& tracker, const WorldStair& stair, int frames,
+                        std::mt19937& rng) {
+  std::uint32_t id = 0;
+  for (int frame = 0; frame < frames; ++frame) {
+    id = tracker.update(observe(stair, 0, 2, 0.003, rng), 0.1 * frame, Eigen::Vector3d::Zero());
+  }
+  return id;
 }
 
 TEST(StairTracker, SteadierThanItsInputWithAStableIdWhileTheVisibleStepsShift) {
@@ -282,6 +317,68 @@ TEST(StairTracker, TheHandOverToABetterPlacedTrackKeepsTheStairsShape) {
   }
   // The hand-over happened: the published stair is where the detections put it.
   EXPECT_EQ(tracker.trackCount(), 1u);
+  EXPECT_LT((tracked.stair_pose.translation() - stair.nosing(0)).norm(), 0.02);
+}
+
+TEST(StairTracker, DetectionsWithAnotherRiseOnAKnownStairStartNoTrack) {
+  const WorldStair stair;
+  // Close to the stair the masks can split every riser in two: half the rise, steps half a
+  // step apart, so the lattice does not fit; it is no new stair and must not replace this one.
+  WorldStair halved = halfAStepOff(stair);
+  halved.rise = 0.5 * stair.rise;
+  std::mt19937 rng(31);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  const std::uint32_t id = establish(tracker, stair, 6, rng);
+  StairEstimate tracked;
+  for (int frame = 6; frame < 16; ++frame) {
+    EXPECT_EQ(tracker.update(observe(halved, 0, 2, 0.003, rng), 0.1 * frame, robot), 0u)
+        << "frame " << frame;
+    ASSERT_TRUE(tracker.tracked(tracked, robot));
+    EXPECT_EQ(tracked.stair_id, id);
+    EXPECT_NEAR(tracked.mean_rise, stair.rise, 0.005);
+  }
+  EXPECT_EQ(tracker.trackCount(), 1u);
+}
+
+TEST(StairTracker, APartialViewOfAWideStairLandsOnItsTrack) {
+  // First seen 0.6 m wide (the rest out of view), then, closer, only a stretch of the nosings
+  // 0.5 to 1.1 m to the left of that: the nosings' centres lie 0.8 m off the track's, more than
+  // its half width and margin, but the nosings overlap it.
+  WorldStair stair;
+  stair.width = 0.6;
+  std::mt19937 rng(37);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  const std::uint32_t id = establish(tracker, stair, 6, rng);
+  for (int frame = 6; frame < 12; ++frame) {
+    StairEstimate seen = observe(stair, 0, 2, 0.003, rng);
+    for (StairStepEstimate& step : seen.steps) {
+      step.nosing_start += 0.8 * stair.lateral();
+      step.nosing_end += 0.8 * stair.lateral();
+    }
+    EXPECT_EQ(tracker.update(seen, 0.1 * frame, robot), id) << "frame " << frame;
+  }
+  EXPECT_EQ(tracker.trackCount(), 1u);
+}
+
+TEST(StairTracker, ABetterPlacedTrackReportsTheStairsIdBeforeTakingItOver) {
+  const WorldStair stair;
+  const WorldStair first_guess = halfAStepOff(stair);
+  std::mt19937 rng(41);
+  StairTracker tracker;
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  const std::uint32_t id = establish(tracker, first_guess, 6, rng);
+  // The better placed track starts, the old one is seen once more (so no hand-over yet), then
+  // only the new one: once the old one is no longer recent the new one is published.
+  tracker.update(observe(stair, 0, 2, 0.003, rng), 0.6, robot);
+  tracker.update(observe(first_guess, 0, 2, 0.003, rng), 0.7, robot);
+  StairEstimate tracked;
+  for (int frame = 8; frame < 16; ++frame) {
+    tracker.update(observe(stair, 0, 2, 0.003, rng), 0.1 * frame, robot);
+    ASSERT_TRUE(tracker.tracked(tracked, robot));
+    EXPECT_EQ(tracked.stair_id, id) << "frame " << frame;
+  }
   EXPECT_LT((tracked.stair_pose.translation() - stair.nosing(0)).norm(), 0.02);
 }
 

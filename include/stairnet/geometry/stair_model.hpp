@@ -40,6 +40,11 @@ struct StairModelParams {
   // A tread and a riser belong to one step when the riser's top meets the tread's front edge
   // within this distance (metres).
   double surface_match_distance = 0.06;
+  // A tread's visible front may lie up to this far off the top of its riser (metres): the
+  // network's mask gives a thin tread's front to the riser below it, or the riser's top to the
+  // tread (at a grazing view a few pixels are many centimetres). Beyond surface_match_distance
+  // the nosing then comes from the riser alone.
+  double max_tread_setback = 0.25;
   // Convex stair lines refine the nosing of the tread they lie on when they are this close to
   // the tread's front edge (metres).
   bool use_lines = true;

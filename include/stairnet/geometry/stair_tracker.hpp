@@ -34,7 +34,8 @@ struct ScalarKalman {
   // Fuses one measurement; the first initialises the filter.
   void update(double value, double value_variance);
   // update() unless the measurement is more than gate_sigmas off; after max_rejections
-  // rejections in a row the filter trusts the measurements again (the track had it wrong).
+  // rejections in a row outlying measurements are fused as if they lay on the gate, so the
+  // filter moves towards them by a bounded step each (the track may have had it wrong).
   // Returns whether the measurement was fused.
   bool gatedUpdate(double value, double value_variance, double gate_sigmas, int max_rejections);
   double stddev() const { return std::sqrt(variance); }
@@ -142,8 +143,9 @@ class StairTracker {
     // The track this one started on top of (same place and climbing direction, lattice not
     // matching): it takes over that id once confirmed and once the other is no longer seen.
     std::uint32_t supersedes = 0;
-    PlanarKalman xy;      // lattice step 0's nosing centre, horizontally
-    ScalarKalman z, yaw;  // its height; the climbing direction's yaw
+    bool shape_settled = false;  // shape taken over from the stair it started on
+    PlanarKalman xy;             // lattice step 0's nosing centre, horizontally
+    ScalarKalman z, yaw;         // its height; the climbing direction's yaw
     ScalarKalman rise, run, width;
     std::map<int, StepTrack> steps;  // by lattice index
   };
@@ -154,7 +156,6 @@ class StairTracker {
     std::vector<int> lattice;
     double run_residual = 0.0;
     double rise_residual = 0.0;
-    double lateral_offset = 0.0;
   };
 
   LatticeFit fitLattice(const Track& track, const StairEstimate& detection) const;
@@ -166,7 +167,8 @@ class StairTracker {
   // has not been seen since (and removes it). Returns the track's id.
   std::uint32_t inheritId(std::size_t index);
   void predict(Track& track, double time) const;
-  void start(const StairEstimate& detection, double time);
+  // Starts a track on the detection; false when the detection is a bad one of a known stair.
+  bool start(const StairEstimate& detection, double time);
   void fuse(Track& track, const StairEstimate& detection, const LatticeFit& fit, double time);
 
   StairTrackerParams params_;

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "stairnet/class_mask.hpp"
+#include "stairnet/geometry/stair_estimate.hpp"
+#include "stairnet/surface_cloud.hpp"
+
+namespace stairnet {
+
+struct StairSurfaceFilterParams {
+  // A point lies on a surface when it is within plane_distance + plane_distance_per_m2 * z^2 of
+  // its plane (z: the point's depth in the camera; a D435i's depth error grows with z^2)...
+  double plane_distance = 0.02;
+  double plane_distance_per_m2 = 0.006;
+  // ... and inside the surface's extent widened by this margin (metres): a tread from its
+  // nosing to the next riser, a riser from the tread below it to its nosing.
+  double extent_margin = 0.03;
+  // Extents the estimate leaves open: a top tread seen without its back edge reaches this far
+  // behind its nosing, the lowest riser of an estimate without a rise this far down (metres).
+  double unknown_depth = 0.5;
+  double unknown_rise = 0.3;
+  // An estimate that keeps less than this share of the points does not describe the masks (a
+  // wrong fit): the clouds are left as they are.
+  double min_kept_fraction = 0.5;
+  // A point moves to the other class only when that class's surface is nearer by more than
+  // relabel_margin_per_m2 * z^2 (1.5 sigmas of the depth noise).
+  double relabel_margin_per_m2 = 0.003;
+};
+
+// Keeps the riser and tread points that lie on a surface of the estimated stair, in their own
+// class unless a surface of the other class is clearly nearer than the nearest of their own.
+// The network's masks put a thin tread's pixels into the riser below it and label stray
+// horizontal patches (the floor) tread; the fitted steps know better. One filter per thread:
+// buffers are kept between frames.
+class StairSurfaceFilter {
+ public:
+  explicit StairSurfaceFilter(StairSurfaceFilterParams params = {});
+
+  const StairSurfaceFilterParams& params() const { return params_; }
+  void setParams(const StairSurfaceFilterParams& params) { params_ = params; }
+
+  // estimate_from_camera maps the clouds' frame (the depth camera's optical frame) into the
+  // estimate's. Returns false and leaves the clouds as they are when the estimate has no step
+  // or keeps less than min_kept_fraction of the points.
+  bool apply(const StairEstimate& estimate, const Eigen::Isometry3d& estimate_from_camera,
+             SurfaceClouds& clouds);
+
+ private:
+  // One step's surfaces in the stair frame (x climbing, z up).
+  struct StepSurfaces {
+    double tread_z, tread_x_low, tread_x_high;
+    Plane riser;  // stair frame
+    double riser_z_low, riser_z_high;
+  };
+  // Distance (metres) from a stair-frame point to the nearest surface of that class whose
+  // extent holds it; infinity when none does.
+  double distanceTo(SurfaceClass surface, const Eigen::Vector3d& stair_point) const;
+  // The class the point is kept in: its mask label, the other class, or -1 (on no surface).
+  int classify(const Eigen::Vector3d& camera_point, SurfaceClass labelled,
+               const Eigen::Isometry3d& stair_from_camera) const;
+  void keep(const SurfaceClouds& from, int from_class, std::size_t index, int to_class,
+            SurfaceClouds& to) const;
+
+  StairSurfaceFilterParams params_;
+  std::vector<StepSurfaces> steps_;
+  SurfaceClouds filtered_;
+};
+
+}  // namespace stairnet
