@@ -62,11 +62,15 @@ trap cleanup EXIT
 Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >"$demo_dir/xvfb.log" 2>&1 &
 pids+=($!)
 rm -f "$out_dir"/frame_*.png "$out_dir"/rviz.png "$out_dir"/summary.txt
-# The shipped parameters, but clouds from every 4th depth pixel in both directions: RViz renders
-# with software OpenGL under Xvfb and stalls on full-resolution clouds.
+# The shipped parameters, but clouds from every 4th depth pixel in both directions (RViz renders
+# with software OpenGL under Xvfb and stalls on full-resolution clouds), filtered to the stair's
+# surfaces (cheap at that stride).
 config="$demo_dir/stairnet_demo.yaml"
-sed 's/^cloud_stride: *[0-9]*/cloud_stride: 4/' "$root/config/stairnet.yaml" >"$config"
-grep -q '^cloud_stride: 4' "$config" || { echo "demo: cloud_stride not found in config" >&2; exit 1; }
+sed -e 's/^cloud_stride: *[0-9]*/cloud_stride: 4/' -e 's/^filter_clouds: *[a-z]*/filter_clouds: true/' \
+  "$root/config/stairnet.yaml" >"$config"
+for setting in 'cloud_stride: 4' 'filter_clouds: true'; do
+  grep -q "^$setting" "$config" || { echo "demo: '$setting' not set in $config" >&2; exit 1; }
+done
 echo "demo: replaying $bag (rate $rate) with model $model"
 roslaunch -p "$port" stairnet_ros replay.launch bag:="$bag" rate:="$rate" paused:=true \
   gui:=true model_path:="$model" config:="$config" >"$demo_dir/roslaunch.log" 2>&1 &

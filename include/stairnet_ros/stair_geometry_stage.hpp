@@ -35,7 +35,7 @@ struct StairGeometryParams {
   // Riser/tread clouds keep only the points on the frame's 3D stair surfaces (mask edge errors
   // and stray patches dropped or moved to the right class); frames without a stair keep the
   // mask's points.
-  bool filter_clouds = true;
+  bool filter_clouds = false;
   stairnet::StairSurfaceFilterParams surface_filter;
   stairnet::StairModelParams model;
   stairnet::StairTrackerParams tracker;

@@ -1,5 +1,6 @@
 #include "stairnet/geometry/stair_surface_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -26,16 +27,18 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
                                SurfaceClouds& clouds) {
   if (!estimate.detected || estimate.steps.empty()) return false;
   const Eigen::Isometry3d stair_from_estimate = estimate.stair_pose.inverse();
-  steps_.clear();
+  treads_.clear();
+  risers_.clear();
   for (const StairStepEstimate& step : estimate.steps) {
-    StepSurfaces surfaces;
-    surfaces.tread_z = step.height;
-    surfaces.tread_x_low = step.nosing_x;
-    surfaces.tread_x_high =
-        step.nosing_x + finiteOr(step.run, finiteOr(step.visible_depth, params_.unknown_depth));
+    TreadSurface tread;
+    tread.z = static_cast<float>(step.height);
+    tread.x_low = static_cast<float>(step.nosing_x);
+    tread.x_high = static_cast<float>(
+        step.nosing_x + finiteOr(step.run, finiteOr(step.visible_depth, params_.unknown_depth)));
+    treads_.push_back(tread);
     // Without a fitted riser, the riser is the vertical plane through the nosing.
-    surfaces.riser = step.has_riser ? step.riser_plane.transformed(stair_from_estimate)
-                                    : Plane{Eigen::Vector3d::UnitX(), -step.nosing_x};
+    const Plane plane = step.has_riser ? step.riser_plane.transformed(stair_from_estimate)
+                                       : Plane{Eigen::Vector3d::UnitX(), -step.nosing_x};
     // The riser below a nosing reaches down to the next lower tread (order-independent: a
     // step's own rise is measured in walking order), or by the mean rise for the lowest step.
     double below = -std::numeric_limits<double>::infinity();
@@ -45,19 +48,28 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
     const double rise = std::isfinite(below) ? step.height - below
                                              : finiteOr(estimate.mean_rise,
                                                         finiteOr(step.rise, params_.unknown_rise));
-    surfaces.riser_z_low = step.height - rise;
-    surfaces.riser_z_high = step.height;
-    steps_.push_back(surfaces);
+    RiserSurface riser;
+    riser.normal = plane.normal.cast<float>();
+    riser.offset = static_cast<float>(plane.offset);
+    riser.z_low = static_cast<float>(step.height - rise);
+    riser.z_high = static_cast<float>(step.height);
+    risers_.push_back(riser);
   }
+  // Sorted by height, so that a point looks only at the surfaces near its own height.
+  std::sort(treads_.begin(), treads_.end(),
+            [](const TreadSurface& a, const TreadSurface& b) { return a.z < b.z; });
+  std::sort(risers_.begin(), risers_.end(),
+            [](const RiserSurface& a, const RiserSurface& b) { return a.z_high < b.z_high; });
 
-  const Eigen::Isometry3d stair_from_camera = stair_from_estimate * estimate_from_camera;
+  const Eigen::Matrix<float, 3, 4> stair_from_camera =
+      (stair_from_estimate * estimate_from_camera).matrix().topRows<3>().cast<float>();
   filtered_.clear();
   filtered_.colored_by_class = clouds.colored_by_class;
   for (const SurfaceClass from : {kRiser, kTread}) {
     const SurfaceCloud& cloud = from == kRiser ? clouds.riser : clouds.tread;
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {
       const SurfacePoint& point = cloud.points[i];
-      const int to = classify(Eigen::Vector3d(point.x, point.y, point.z), from, stair_from_camera);
+      const int to = classify(point.getVector3fMap(), from, stair_from_camera);
       if (to >= 0) keep(clouds, from, i, to, filtered_);
     }
   }
@@ -70,39 +82,68 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
   }
   finish(filtered_.riser);
   finish(filtered_.tread);
-  std::swap(clouds, filtered_);  // the old buffers become next frame's scratch
+  // Swapped member by member (a PointCloud swaps its buffers; std::swap of the whole would
+  // copy them): the old buffers become next frame's scratch.
+  clouds.riser.swap(filtered_.riser);
+  clouds.tread.swap(filtered_.tread);
+  clouds.riser_pixels.swap(filtered_.riser_pixels);
+  clouds.tread_pixels.swap(filtered_.tread_pixels);
   return true;
 }
 
-double StairSurfaceFilter::distanceTo(SurfaceClass surface, const Eigen::Vector3d& p) const {
-  const double margin = params_.extent_margin;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (const StepSurfaces& step : steps_) {
-    if (surface == kTread && p.x() >= step.tread_x_low - margin &&
-        p.x() <= step.tread_x_high + margin) {
-      nearest = std::min(nearest, std::abs(p.z() - step.tread_z));
-    }
-    if (surface == kRiser && p.z() >= step.riser_z_low - margin &&
-        p.z() <= step.riser_z_high + margin) {
-      nearest = std::min(nearest, std::abs(step.riser.signedDistance(p)));
-    }
+float StairSurfaceFilter::treadDistance(const Eigen::Vector3f& p) const {
+  // Walk out from the point's height: a tread's distance is its height difference, so the walk
+  // ends where that alone is no nearer than the best tread whose extent holds the point.
+  const auto margin = static_cast<float>(params_.extent_margin);
+  const auto above =
+      std::lower_bound(treads_.begin(), treads_.end(), p.z(),
+                       [](const TreadSurface& tread, float z) { return tread.z < z; });
+  auto low = above;  // the next one below is low - 1
+  auto high = above;
+  float nearest = std::numeric_limits<float>::infinity();
+  while (low != treads_.begin() || high != treads_.end()) {
+    const float below_gap =
+        low != treads_.begin() ? p.z() - (low - 1)->z : std::numeric_limits<float>::infinity();
+    const float above_gap =
+        high != treads_.end() ? high->z - p.z() : std::numeric_limits<float>::infinity();
+    const bool take_below = below_gap <= above_gap;
+    const float gap = take_below ? below_gap : above_gap;
+    if (gap >= nearest) break;
+    const TreadSurface& tread = take_below ? *(--low) : *(high++);
+    if (p.x() >= tread.x_low - margin && p.x() <= tread.x_high + margin) nearest = gap;
   }
   return nearest;
 }
 
-int StairSurfaceFilter::classify(const Eigen::Vector3d& camera_point, SurfaceClass labelled,
-                                 const Eigen::Isometry3d& stair_from_camera) const {
-  const Eigen::Vector3d p = stair_from_camera * camera_point;
-  const double depth = camera_point.z();
-  const double tolerance = params_.plane_distance + params_.plane_distance_per_m2 * depth * depth;
-  const SurfaceClass other = labelled == kRiser ? kTread : kRiser;
-  const double own_distance = distanceTo(labelled, p);
-  const double other_distance = distanceTo(other, p);
+float StairSurfaceFilter::riserDistance(const Eigen::Vector3f& p) const {
+  // Risers whose height range (with the margin) holds the point: one or two.
+  const auto margin = static_cast<float>(params_.extent_margin);
+  auto riser = std::lower_bound(risers_.begin(), risers_.end(), p.z() - margin,
+                                [](const RiserSurface& r, float z) { return r.z_high < z; });
+  float nearest = std::numeric_limits<float>::infinity();
+  for (; riser != risers_.end() && riser->z_low - margin <= p.z(); ++riser) {
+    nearest = std::min(nearest, std::abs(riser->normal.dot(p) + riser->offset));
+  }
+  return nearest;
+}
+
+int StairSurfaceFilter::classify(const Eigen::Vector3f& camera_point, SurfaceClass labelled,
+                                 const Eigen::Matrix<float, 3, 4>& stair_from_camera) const {
+  const Eigen::Vector3f p =
+      stair_from_camera.leftCols<3>() * camera_point + stair_from_camera.col(3);
+  const float depth_sq = camera_point.z() * camera_point.z();
+  const auto tolerance =
+      static_cast<float>(params_.plane_distance + params_.plane_distance_per_m2 * depth_sq);
+  const auto margin = static_cast<float>(params_.relabel_margin_per_m2 * depth_sq);
   // The mask's label stands unless the other surface is clearly nearer: near an edge depth
-  // noise puts a point close to both, and there the mask knows better.
+  // noise puts a point close to both, and there the mask knows better. Within the margin of its
+  // own surface nothing can be clearly nearer.
+  const float own_distance = labelled == kTread ? treadDistance(p) : riserDistance(p);
+  if (own_distance <= margin) return labelled;
   // Only where a surface of its own class is there to compare with: a riser the estimate does
   // not hold (above the top step) is not the tread in front of it.
-  const double margin = params_.relabel_margin_per_m2 * depth * depth;
+  const SurfaceClass other = labelled == kRiser ? kTread : kRiser;
+  const float other_distance = other == kTread ? treadDistance(p) : riserDistance(p);
   if (std::isfinite(own_distance) && other_distance + margin < own_distance &&
       other_distance <= tolerance) {
     return other;

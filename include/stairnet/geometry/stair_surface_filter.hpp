@@ -49,23 +49,28 @@ class StairSurfaceFilter {
              SurfaceClouds& clouds);
 
  private:
-  // One step's surfaces in the stair frame (x climbing, z up).
-  struct StepSurfaces {
-    double tread_z, tread_x_low, tread_x_high;
-    Plane riser;  // stair frame
-    double riser_z_low, riser_z_high;
+  // The steps' surfaces in the stair frame (x climbing, z up); float like the clouds.
+  struct TreadSurface {
+    float z, x_low, x_high;
   };
-  // Distance (metres) from a stair-frame point to the nearest surface of that class whose
-  // extent holds it; infinity when none does.
-  double distanceTo(SurfaceClass surface, const Eigen::Vector3d& stair_point) const;
+  struct RiserSurface {
+    Eigen::Vector3f normal;
+    float offset;
+    float z_low, z_high;
+  };
+  // Distance (metres) from a stair-frame point to the nearest tread / riser whose extent holds
+  // it; infinity when none does.
+  float treadDistance(const Eigen::Vector3f& stair_point) const;
+  float riserDistance(const Eigen::Vector3f& stair_point) const;
   // The class the point is kept in: its mask label, the other class, or -1 (on no surface).
-  int classify(const Eigen::Vector3d& camera_point, SurfaceClass labelled,
-               const Eigen::Isometry3d& stair_from_camera) const;
+  int classify(const Eigen::Vector3f& camera_point, SurfaceClass labelled,
+               const Eigen::Matrix<float, 3, 4>& stair_from_camera) const;
   void keep(const SurfaceClouds& from, int from_class, std::size_t index, int to_class,
             SurfaceClouds& to) const;
 
   StairSurfaceFilterParams params_;
-  std::vector<StepSurfaces> steps_;
+  std::vector<TreadSurface> treads_;  // by height
+  std::vector<RiserSurface> risers_;  // by top height
   SurfaceClouds filtered_;
 };
 
