@@ -25,6 +25,10 @@ struct CloudParams {
   bool with_color = true;
 };
 
+// After points were appended: an unorganized cloud (width = point count, height 1) of valid
+// points only.
+void finishCloud(SurfaceCloud& cloud);
+
 // Point colours of clouds coloured by class: risers red, treads blue, as the paper draws them.
 struct ClassColor {
   std::uint8_t r, g, b;

@@ -8,17 +8,7 @@
 #include "stairnet/class_mask.hpp"
 
 namespace stairnet {
-namespace {
-
-double finiteOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
-
-void finish(SurfaceCloud& cloud) {
-  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
-  cloud.height = 1;
-  cloud.is_dense = true;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 StairSurfaceFilter::StairSurfaceFilter(StairSurfaceFilterParams params) : params_(params) {}
 
@@ -80,8 +70,8 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
       params_.min_kept_fraction * static_cast<double>(points_in)) {
     return false;
   }
-  finish(filtered_.riser);
-  finish(filtered_.tread);
+  finishCloud(filtered_.riser);
+  finishCloud(filtered_.tread);
   // Swapped member by member (a PointCloud swaps its buffers; std::swap of the whole would
   // copy them): the old buffers become next frame's scratch.
   clouds.riser.swap(filtered_.riser);

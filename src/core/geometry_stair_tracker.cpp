@@ -1,7 +1,6 @@
 #include "stairnet/geometry/stair_tracker.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -23,8 +22,6 @@ Eigen::Vector2d climbDirection2d(const StairEstimate& estimate) {
   return norm > 1e-9 ? Eigen::Vector2d(horizontal / norm) : Eigen::Vector2d::UnitX();
 }
 
-double finiteOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
-
 // Yaw of an estimate's climbing direction about the fixed frame's z.
 double climbYaw(const StairEstimate& estimate) {
   const Eigen::Vector2d climb = climbDirection2d(estimate);
@@ -38,16 +35,17 @@ const StairStepEstimate& lowestStep(const StairEstimate& estimate) {
       [](const StairStepEstimate& a, const StairStepEstimate& b) { return a.height < b.height; });
 }
 
-// Whether the sideways extent of `steps`' nosings (their endpoints where known, else their
-// centres), measured from `origin` along `lateral`, overlaps [-reach, reach]: a view close to a
-// wide stair sees only part of its nosings, whose centres then lie off the stair's centre.
-template <typename Steps>
-bool overlapsSideways(const Steps& steps, const Eigen::Vector2d& origin,
-                      const Eigen::Vector2d& lateral, double reach) {
+// Whether the sideways extent of the nosings of steps [first, last) (their endpoints where
+// known, else their centres), measured from `origin` along `lateral`, overlaps [-reach, reach]:
+// a view close to a wide stair sees only part of its nosings, whose centres then lie off the
+// stair's centre.
+bool overlapsSideways(const StairStepEstimate* first, const StairStepEstimate* last,
+                      const Eigen::Vector2d& origin, const Eigen::Vector2d& lateral, double reach) {
   double low = std::numeric_limits<double>::infinity();
   double high = -low;
-  for (const StairStepEstimate& step : steps) {
-    for (const Eigen::Vector3d& end : {step.nosing_start, step.nosing_end, step.nosingCentre()}) {
+  for (const StairStepEstimate* step = first; step != last; ++step) {
+    for (const Eigen::Vector3d& end :
+         {step->nosing_start, step->nosing_end, step->nosingCentre()}) {
       if (!end.allFinite()) continue;
       const double offset = (end.head<2>() - origin).dot(lateral);
       low = std::min(low, offset);
@@ -161,15 +159,17 @@ StairTracker::LatticeFit StairTracker::fitLattice(const Track& track,
   fit.run_residual = median(run_residuals);
   fit.rise_residual = median(rise_residuals);
   const double half_width = 0.5 * finiteOr(track.width.mean, 1.0);
-  fit.valid = fit.run_residual <= params_.max_lattice_run_fraction &&
-              fit.rise_residual <= params_.max_lattice_rise_fraction &&
-              overlapsSideways(detection.steps, track.xy.mean, lateral,
-                               half_width + params_.lateral_margin);
+  fit.valid =
+      fit.run_residual <= params_.max_lattice_run_fraction &&
+      fit.rise_residual <= params_.max_lattice_rise_fraction &&
+      overlapsSideways(detection.steps.data(), detection.steps.data() + detection.steps.size(),
+                       track.xy.mean, lateral, half_width + params_.lateral_margin);
   return fit;
 }
 
 const StairTracker::Track* StairTracker::trackUnder(const StairEstimate& detection) const {
-  const Eigen::Vector2d lowest = lowestStep(detection).nosingCentre().head<2>();
+  const StairStepEstimate& lowest_step = lowestStep(detection);
+  const Eigen::Vector2d lowest = lowest_step.nosingCentre().head<2>();
   const double detection_yaw = climbYaw(detection);
   const Track* found = nullptr;
   for (const Track& track : tracks_) {
@@ -187,8 +187,8 @@ const StairTracker::Track* StairTracker::trackUnder(const StairEstimate& detecti
     const double along = offset.dot(climb);
     const double half_width = 0.5 * finiteOr(track.width.mean, 1.0);
     if (along >= along_low && along <= along_high &&
-        overlapsSideways(std::array<StairStepEstimate, 1>{lowestStep(detection)}, track.xy.mean,
-                         lateral, half_width + params_.lateral_margin) &&
+        overlapsSideways(&lowest_step, &lowest_step + 1, track.xy.mean, lateral,
+                         half_width + params_.lateral_margin) &&
         (found == nullptr || track.hits > found->hits)) {
       found = &track;
     }
@@ -207,8 +207,10 @@ std::uint32_t StairTracker::inheritId(std::size_t index) {
   track.supersedes = 0;
   // The old track's detections are evidence for this stair too: the id's track keeps its
   // standing against younger duplicates.
-  if (old != tracks_.end()) track.hits += old->hits;
-  if (old != tracks_.end()) tracks_.erase(old);  // invalidates `track`
+  if (old != tracks_.end()) {
+    track.hits += old->hits;
+    tracks_.erase(old);  // invalidates `track`
+  }
   return id;
 }
 

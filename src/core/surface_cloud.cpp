@@ -14,12 +14,6 @@ std::string sizeText(const cv::Mat& image) {
   return std::to_string(image.cols) + "x" + std::to_string(image.rows);
 }
 
-void finishCloud(SurfaceCloud& cloud) {
-  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
-  cloud.height = 1;
-  cloud.is_dense = true;  // invalid depth never makes a point, so no NaN points
-}
-
 using RgbColor = ClassColor;
 
 // Where point colours come from; a template parameter so that the per-pixel loop has no
@@ -94,6 +88,12 @@ void backProjectWithColor(ColorSource source, const cv::Mat& class_mask, const c
 }
 
 }  // namespace
+
+void finishCloud(SurfaceCloud& cloud) {
+  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
+  cloud.height = 1;
+  cloud.is_dense = true;  // invalid depth never makes a point, so no NaN points
+}
 
 void SurfaceClouds::clear() {
   // clear() keeps the vectors' capacity, so the next frame does not reallocate.

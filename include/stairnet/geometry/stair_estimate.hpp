@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -12,6 +13,10 @@
 namespace stairnet {
 
 constexpr double kNotEstimated = std::numeric_limits<double>::quiet_NaN();
+// The value, or `fallback` where it was not estimated (NaN) or is infinite.
+inline double finiteOr(double value, double fallback) {
+  return std::isfinite(value) ? value : fallback;
+}
 
 // Same values as StairModel.msg's DIRECTION_* constants.
 enum class StairDirection : std::uint8_t { kUnknown = 0, kAscending = 1, kDescending = 2 };
