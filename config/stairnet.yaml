@@ -46,8 +46,9 @@ marker_max_depth_jump: 0.15 # m; marker segments across larger depth jumps are l
 
 # --- 3D stair model (read once at start-up; docs/stair_model.md) ---
 stair_geometry: true        # false: no geometry, StairModel geometry fields stay NaN/empty
-target_frame: base_link     # frame of ~stair_model; gravity = its -z (tf), else the IMU
+target_frame: base_link     # frame of ~stair_model (tf), else the camera's with gravity from the IMU
 fixed_frame: odom           # frame of ~tracked_stair_model
+gravity_frame: odom         # gravity = its -z when tf has it (else target_frame's -z); '' = target_frame
 tf_timeout: 0.05            # s a tf lookup at the image stamp may wait
 imu_time_constant: 0.5      # s low-pass of the accelerometer (IMU fallback for gravity)
 imu_max_age: 1.0            # s; older IMU data is not used

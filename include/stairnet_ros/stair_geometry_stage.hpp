@@ -22,9 +22,12 @@ namespace stairnet_ros {
 
 struct StairGeometryParams {
   bool enabled = true;
-  // Frame of the per-frame model (gravity = its -z) and of the tracked one.
+  // Frame of the per-frame model and of the tracked one.
   std::string target_frame = "base_link";
   std::string fixed_frame = "odom";
+  // Gravity is this frame's -z (a gravity-aligned frame: odom by REP 105; a legged robot's
+  // base_link pitches and rolls as it walks); empty, or without tf to it, the target frame's.
+  std::string gravity_frame = "odom";
   // How long a tf lookup at the image's stamp may wait (seconds).
   double tf_timeout = 0.05;
   // IMU fallback: the accelerometer low-passed with this time constant; samples older than
@@ -33,8 +36,8 @@ struct StairGeometryParams {
   double imu_max_age = 1.0;
   bool track = true;
   // Riser/tread clouds keep only the points on the frame's 3D stair surfaces (mask edge errors
-  // and stray patches dropped or moved to the right class); frames without a stair keep the
-  // mask's points.
+  // and stray patches dropped or moved to the right class); frames without a stair publish
+  // empty clouds.
   bool filter_clouds = false;
   stairnet::StairSurfaceFilterParams surface_filter;
   stairnet::StairModelParams model;
@@ -83,8 +86,8 @@ class StairGeometryStage {
                visualization_msgs::MarkerArray* markers, StairModel* tracked);
 
   // After process(): keeps the points of `clouds` (the frame's, depth optical frame) that lie
-  // on the frame's stair (StairSurfaceFilter). Returns false, clouds unchanged, when filtering
-  // is off or the frame had no stair.
+  // on the frame's stair (StairSurfaceFilter; none when the frame had no stair). Returns false,
+  // clouds unchanged, when filtering is off.
   bool filterClouds(stairnet::SurfaceClouds& clouds);
   // The last frame's gravity source, tracking state and geometry timing.
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) const;

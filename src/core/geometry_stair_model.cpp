@@ -22,6 +22,12 @@ constexpr double kCutRiserTolerance = 0.01;
 // Points within this of a lateral edge (metres) decide whether the image border cut it.
 constexpr double kLateralBorderBand = 0.05;
 
+// A tread must lie at least this far below the camera to be seen from above (metres).
+constexpr double kMinTreadBelowCamera = 0.03;
+// A riser whose normal turns farther than this from the climbing axis is no riser of the
+// flight (degrees).
+constexpr double kMaxRiserYawDeg = 30.0;
+
 // Smallest positive column step between consecutive points of one row: the cloud's stride.
 int detectStride(const SurfaceClouds& clouds) {
   int best = 0;
@@ -488,6 +494,28 @@ struct StairModelEstimator::Impl {
     }
   }
 
+  // A tread's top can only be seen from above it: a "tread" at or above the camera's height is
+  // a riser or wall the mask took (it would join the flight as a step of the wrong height).
+  void dropTreadsAboveCamera(const Axes& axes) {
+    const double camera_height = axes.toFrame(camera_centre).z();
+    treads.erase(std::remove_if(treads.begin(), treads.end(),
+                                [&](const Surface& tread) {
+                                  return tread.position > camera_height - kMinTreadBelowCamera;
+                                }),
+                 treads.end());
+  }
+
+  // A riser of the flight faces along its climbing axis: a vertical surface facing sideways is
+  // a side wall or a stringer the mask took (its height would skew the typical riser's).
+  void dropRisersAcrossFlight(const Axes& axes) {
+    const double min_cosine = std::cos(kMaxRiserYawDeg * kDegree);
+    risers.erase(std::remove_if(risers.begin(), risers.end(),
+                                [&](const Surface& riser) {
+                                  return std::abs(riser.fit.plane.normal.dot(axes.x)) < min_cosine;
+                                }),
+                 risers.end());
+  }
+
   // Treads and risers -> steps (climbing order): a riser belongs to the tread whose front edge
   // sits on its top.
   void buildSteps() {
@@ -612,6 +640,12 @@ struct StairModelEstimator::Impl {
     for (std::size_t r = 0; r < risers.size(); ++r) {
       const Surface& riser = risers[r];
       if (riser_used[r] || !riser.high_edge.valid) continue;
+      // Seen whole and lower than half the smallest rise, it is no riser: a sliver such as a
+      // tread board's front edge.
+      if (riser.low_edge.real() && riser.high_edge.real() &&
+          riser.high_edge.value - riser.low_edge.value < 0.5 * params.min_rise) {
+        continue;
+      }
       const bool top_cut = !riser.high_edge.real();
       if (top_cut && !(riser.low_edge.real() && std::isfinite(typical_height) &&
                        riser.high_edge.value - riser.low_edge.value >=
@@ -704,6 +738,12 @@ struct StairModelEstimator::Impl {
     }
   }
 
+  // Points of a step's surfaces.
+  int support(const StepBuild& step) const {
+    return (step.tread >= 0 ? treads[static_cast<std::size_t>(step.tread)].point_count : 0) +
+           (step.riser >= 0 ? risers[static_cast<std::size_t>(step.riser)].point_count : 0);
+  }
+
   bool linked(const StepBuild& a, const StepBuild& b) const {
     const double rise = b.height - a.height;
     if (rise < params.min_rise - kLimitSlack || rise > params.max_rise + kLimitSlack) return false;
@@ -769,6 +809,8 @@ struct StairModelEstimator::Impl {
                     treads);
     mergeAndMeasure(self.riser_points_, self.riser_segmenter_, self.debug_.risers, kRiser, axes,
                     risers);
+    dropTreadsAboveCamera(axes);
+    dropRisersAcrossFlight(axes);
     self.debug_.surfaces.clear();
     for (const auto* list : {&treads, &risers}) {
       for (const Surface& surface : *list) {
@@ -824,26 +866,36 @@ struct StairModelEstimator::Impl {
     const Eigen::Vector3d camera = axes.toFrame(camera_centre);
     // Per step, the best chain ending there: its length, previous step and distance.
     const std::size_t count = steps.size();
+    // Equal chains: the one with more surface points (a sliver must not stand in for a step).
     std::vector<int> chain_length(count, 1), chain_previous(count, -1);
     std::vector<double> chain_distance(count);
+    std::vector<int> chain_support(count);
+    const auto better = [](int length, double distance, int support, int best_length,
+                           double best_distance, int best_support) {
+      if (length != best_length) return length > best_length;
+      if (distance != best_distance) return distance < best_distance;
+      return support > best_support;
+    };
     std::size_t best_end = 0;
     for (std::size_t j = 0; j < count; ++j) {
       const double own_distance = std::abs(steps[j].nosing_x - camera.x());
+      const int own_support = support(steps[j]);
       chain_distance[j] = own_distance;
+      chain_support[j] = own_support;
       for (std::size_t i = 0; i < j; ++i) {
         if (!linked(steps[i], steps[j])) continue;
         const int length = chain_length[i] + 1;
         const double distance = std::min(chain_distance[i], own_distance);
-        if (length > chain_length[j] ||
-            (length == chain_length[j] && distance < chain_distance[j])) {
+        const int total = chain_support[i] + own_support;
+        if (better(length, distance, total, chain_length[j], chain_distance[j], chain_support[j])) {
           chain_length[j] = length;
           chain_previous[j] = static_cast<int>(i);
           chain_distance[j] = distance;
+          chain_support[j] = total;
         }
       }
-      if (chain_length[j] > chain_length[best_end] ||
-          (chain_length[j] == chain_length[best_end] &&
-           chain_distance[j] < chain_distance[best_end])) {
+      if (better(chain_length[j], chain_distance[j], chain_support[j], chain_length[best_end],
+                 chain_distance[best_end], chain_support[best_end])) {
         best_end = j;
       }
     }

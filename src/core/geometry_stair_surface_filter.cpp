@@ -8,14 +8,31 @@
 #include "stairnet/class_mask.hpp"
 
 namespace stairnet {
-namespace {}  // namespace
+namespace {
+
+// A nosing less than this in front of its riser's plane (metres) has no front face of its own.
+constexpr double kMinOverhang = 0.005;
+// Rays at a more grazing angle to a surface count as at this one (cosine to its normal): the
+// distance along them grows without bound.
+constexpr float kMinIncidence = 0.1f;
+
+}  // namespace
 
 StairSurfaceFilter::StairSurfaceFilter(StairSurfaceFilterParams params) : params_(params) {}
 
 bool StairSurfaceFilter::apply(const StairEstimate& estimate,
                                const Eigen::Isometry3d& estimate_from_camera,
                                SurfaceClouds& clouds) {
-  if (!estimate.detected || estimate.steps.empty()) return false;
+  if (!estimate.detected || estimate.steps.empty()) {
+    // No stair: no point lies on one.
+    clouds.riser.clear();
+    clouds.tread.clear();
+    clouds.riser_pixels.clear();
+    clouds.tread_pixels.clear();
+    finishCloud(clouds.riser);
+    finishCloud(clouds.tread);
+    return true;
+  }
   const Eigen::Isometry3d stair_from_estimate = estimate.stair_pose.inverse();
   treads_.clear();
   risers_.clear();
@@ -23,8 +40,11 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
     TreadSurface tread;
     tread.z = static_cast<float>(step.height);
     tread.x_low = static_cast<float>(step.nosing_x);
+    // Its depth: the run to the next nosing, else as far as it was seen, else a typical run.
     tread.x_high = static_cast<float>(
-        step.nosing_x + finiteOr(step.run, finiteOr(step.visible_depth, params_.unknown_depth)));
+        step.nosing_x +
+        finiteOr(step.run,
+                 finiteOr(step.visible_depth, finiteOr(estimate.mean_run, params_.unknown_depth))));
     treads_.push_back(tread);
     // Without a fitted riser, the riser is the vertical plane through the nosing.
     const Plane plane = step.has_riser ? step.riser_plane.transformed(stair_from_estimate)
@@ -41,9 +61,33 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
     RiserSurface riser;
     riser.normal = plane.normal.cast<float>();
     riser.offset = static_cast<float>(plane.offset);
+    // The nosing's front face (a tread board's edge, vertical like the riser and part of it)
+    // stands in front of a set-back riser: the same normal through the nosing. Only in front:
+    // a nosing placed behind the riser plane is no face.
+    const Eigen::Vector3d nosing(step.nosing_x, 0.0, step.height);
+    riser.has_nosing_face = plane.signedDistance(nosing) > kMinOverhang;
+    riser.nosing_offset = static_cast<float>(-plane.normal.dot(nosing));
     riser.z_low = static_cast<float>(step.height - rise);
     riser.z_high = static_cast<float>(step.height);
     risers_.push_back(riser);
+  }
+  // The next riser behind the top tread, where the tread ends: not in the estimate (its top is
+  // out of view or it has too few points), but the mask's riser pixels there are riser, not the
+  // tread below them.
+  const auto top = std::max_element(
+      estimate.steps.begin(), estimate.steps.end(),
+      [](const StairStepEstimate& a, const StairStepEstimate& b) { return a.height < b.height; });
+  {
+    const TreadSurface& tread = treads_[static_cast<std::size_t>(top - estimate.steps.begin())];
+    RiserSurface next;
+    next.normal = -Eigen::Vector3f::UnitX();
+    next.offset = tread.x_high;
+    next.has_nosing_face = false;
+    next.nosing_offset = next.offset;
+    next.z_low = tread.z;
+    next.z_high =
+        static_cast<float>(top->height + finiteOr(estimate.mean_rise, params_.unknown_rise));
+    risers_.push_back(next);
   }
   // Sorted by height, so that a point looks only at the surfaces near its own height.
   std::sort(treads_.begin(), treads_.end(),
@@ -63,7 +107,8 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
       if (to >= 0) keep(clouds, from, i, to, filtered_);
     }
   }
-  // A stair on which most points do not lie is a wrong fit, not a description of the masks.
+  // Optionally, a stair on which most points do not lie counts as a wrong fit and the masks
+  // stand.
   const std::size_t points_in = clouds.riser.size() + clouds.tread.size();
   const std::size_t points_kept = filtered_.riser.size() + filtered_.tread.size();
   if (static_cast<double>(points_kept) <
@@ -81,9 +126,11 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
   return true;
 }
 
-float StairSurfaceFilter::treadDistance(const Eigen::Vector3f& p) const {
-  // Walk out from the point's height: a tread's distance is its height difference, so the walk
-  // ends where that alone is no nearer than the best tread whose extent holds the point.
+float StairSurfaceFilter::treadDistance(const Eigen::Vector3f& p,
+                                        const Eigen::Vector3f& ray) const {
+  // Walk out from the point's height: a tread's distance is its height difference (over the
+  // ray's incidence, the same for all treads), so the walk ends where that alone is no nearer
+  // than the best tread whose extent holds the point.
   const auto margin = static_cast<float>(params_.extent_margin);
   const auto above =
       std::lower_bound(treads_.begin(), treads_.end(), p.z(),
@@ -102,17 +149,25 @@ float StairSurfaceFilter::treadDistance(const Eigen::Vector3f& p) const {
     const TreadSurface& tread = take_below ? *(--low) : *(high++);
     if (p.x() >= tread.x_low - margin && p.x() <= tread.x_high + margin) nearest = gap;
   }
-  return nearest;
+  return nearest / std::max(std::abs(ray.z()), kMinIncidence);
 }
 
-float StairSurfaceFilter::riserDistance(const Eigen::Vector3f& p) const {
+float StairSurfaceFilter::riserDistance(const Eigen::Vector3f& p,
+                                        const Eigen::Vector3f& ray) const {
   // Risers whose height range (with the margin) holds the point: one or two.
   const auto margin = static_cast<float>(params_.extent_margin);
   auto riser = std::lower_bound(risers_.begin(), risers_.end(), p.z() - margin,
                                 [](const RiserSurface& r, float z) { return r.z_high < z; });
   float nearest = std::numeric_limits<float>::infinity();
+  const auto face = static_cast<float>(params_.nosing_face_height);
   for (; riser != risers_.end() && riser->z_low - margin <= p.z(); ++riser) {
-    nearest = std::min(nearest, std::abs(riser->normal.dot(p) + riser->offset));
+    const float along = riser->normal.dot(p);
+    float distance = std::abs(along + riser->offset);
+    if (riser->has_nosing_face && p.z() >= riser->z_high - face && p.z() <= riser->z_high) {
+      distance = std::min(distance, std::abs(along + riser->nosing_offset));
+    }
+    const float incidence = std::max(std::abs(riser->normal.dot(ray)), kMinIncidence);
+    nearest = std::min(nearest, distance / incidence);
   }
   return nearest;
 }
@@ -121,6 +176,10 @@ int StairSurfaceFilter::classify(const Eigen::Vector3f& camera_point, SurfaceCla
                                  const Eigen::Matrix<float, 3, 4>& stair_from_camera) const {
   const Eigen::Vector3f p =
       stair_from_camera.leftCols<3>() * camera_point + stair_from_camera.col(3);
+  // Depth noise moves a point along its ray: distances are how far along it the point would
+  // have to move to reach a surface (a tread seen at a grazing angle is far along the ray from a
+  // riser point just below its edge, though near in height).
+  const Eigen::Vector3f ray = (stair_from_camera.leftCols<3>() * camera_point).normalized();
   const float depth_sq = camera_point.z() * camera_point.z();
   const auto tolerance =
       static_cast<float>(params_.plane_distance + params_.plane_distance_per_m2 * depth_sq);
@@ -128,12 +187,12 @@ int StairSurfaceFilter::classify(const Eigen::Vector3f& camera_point, SurfaceCla
   // The mask's label stands unless the other surface is clearly nearer: near an edge depth
   // noise puts a point close to both, and there the mask knows better. Within the margin of its
   // own surface nothing can be clearly nearer.
-  const float own_distance = labelled == kTread ? treadDistance(p) : riserDistance(p);
+  const float own_distance = labelled == kTread ? treadDistance(p, ray) : riserDistance(p, ray);
   if (own_distance <= margin) return labelled;
   // Only where a surface of its own class is there to compare with: a riser the estimate does
   // not hold (above the top step) is not the tread in front of it.
   const SurfaceClass other = labelled == kRiser ? kTread : kRiser;
-  const float other_distance = other == kTread ? treadDistance(p) : riserDistance(p);
+  const float other_distance = other == kTread ? treadDistance(p, ray) : riserDistance(p, ray);
   if (std::isfinite(own_distance) && other_distance + margin < own_distance &&
       other_distance <= tolerance) {
     return other;

@@ -71,6 +71,7 @@ StairGeometryParams readStairGeometryParams(const ros::NodeHandle& nh) {
   nh.param("stair_geometry", p.enabled, p.enabled);
   nh.param("target_frame", p.target_frame, p.target_frame);
   nh.param("fixed_frame", p.fixed_frame, p.fixed_frame);
+  nh.param("gravity_frame", p.gravity_frame, p.gravity_frame);
   nh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
   nh.param("imu_time_constant", p.imu_time_constant, p.imu_time_constant);
   nh.param("imu_max_age", p.imu_max_age, p.imu_max_age);
@@ -139,6 +140,17 @@ FrameGeometry StairGeometryStage::frameGeometry(const std_msgs::Header& camera_h
       geometry.target_from_camera = tf2::transformToEigen(t);
       geometry.gravity = -Eigen::Vector3d::UnitZ();
       geometry.source = GravitySource::kTf;
+      if (!params_.gravity_frame.empty() && params_.gravity_frame != params_.target_frame) {
+        try {
+          const geometry_msgs::TransformStamped g =
+              lookupWithin(*tf_, params_.target_frame, params_.gravity_frame, camera_header.stamp,
+                           params_.tf_timeout);
+          geometry.gravity = -(tf2::transformToEigen(g).linear() * Eigen::Vector3d::UnitZ());
+        } catch (const tf2::TransformException& error) {
+          problem = "gravity from " + params_.target_frame + "'s -z: no tf " +
+                    params_.target_frame + " <- " + params_.gravity_frame + ": " + error.what();
+        }
+      }
     } catch (const tf2::TransformException& error) {
       problem =
           "no tf " + params_.target_frame + " <- " + camera_header.frame_id + ": " + error.what();
@@ -272,6 +284,8 @@ void StairGeometryStage::diagnose(diagnostic_updater::DiagnosticStatusWrapper& s
                    std::string("gravity from ") + gravitySourceName(last_source_));
   }
   status.add("gravity source", gravitySourceName(last_source_));
+  status.add("gravity frame",
+             params_.gravity_frame.empty() ? params_.target_frame : params_.gravity_frame);
   status.add("target frame", params_.target_frame);
   status.add("fixed frame", params_.fixed_frame);
   if (!tf_problem_.empty()) status.add("tf", tf_problem_);

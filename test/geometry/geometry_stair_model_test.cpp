@@ -24,25 +24,43 @@ struct Scenario {
   // A horizontal patch that is not a step but is labelled tread (what a network does with a
   // box or a wall top): x and y ranges in the stair frame and its height; empty when x0 >= x1.
   double stray_x0 = 0.0, stray_x1 = 0.0, stray_y0 = 0.0, stray_y1 = 0.0, stray_z = 0.0;
+  // A vertical patch facing sideways (a side wall) labelled riser: the plane y = wall_y, x and z
+  // ranges; none when wall_x0 >= wall_x1.
+  double wall_y = 0.0, wall_x0 = 0.0, wall_x1 = 0.0, wall_z0 = 0.0, wall_z1 = 0.0;
 };
 
-// Paints the scenario's stray patch into the rendering where it is nearer than what is there.
-void paintStrayTread(const Scenario& s, const PinholeIntrinsics& k, test::RenderedStair& out) {
-  if (s.stray_x0 >= s.stray_x1) return;
+// Paints an axis-aligned rectangle of the stair frame, labelled `surface`, into the rendering
+// where it is nearer than what is there: the plane coordinate[axis] = level, the other two
+// coordinates (in x, y, z order) within [low0, high0] and [low1, high1].
+void paintRectangle(const Scenario& s, const PinholeIntrinsics& k, int axis, double level,
+                    double low0, double high0, double low1, double high1, SurfaceClass surface,
+                    test::RenderedStair& out) {
   const Eigen::Vector3d origin = s.stair_from_camera.translation();
+  const int first = axis == 0 ? 1 : 0;
+  const int second = axis == 2 ? 1 : 2;
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
       const Eigen::Vector3d d =
           s.stair_from_camera.linear() * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
-      const double t = (s.stray_z - origin.z()) / d.z();
+      const double t = (level - origin[axis]) / d[axis];  // the depth: d has camera z = 1
       const Eigen::Vector3d p = origin + t * d;
       const float depth = out.depth.at<float>(v, u);
-      if (t > 0.0 && p.x() >= s.stray_x0 && p.x() <= s.stray_x1 && p.y() >= s.stray_y0 &&
-          p.y() <= s.stray_y1 && !(depth <= t)) {
-        out.class_mask.at<std::uint8_t>(v, u) = kTread;
-        out.depth.at<float>(v, u) = static_cast<float>(t);  // t is the depth: d has z = 1
+      if (t > 0.0 && p[first] >= low0 && p[first] <= high0 && p[second] >= low1 &&
+          p[second] <= high1 && !(depth <= t)) {
+        out.class_mask.at<std::uint8_t>(v, u) = surface;
+        out.depth.at<float>(v, u) = static_cast<float>(t);
       }
     }
+  }
+}
+
+// The scenario's stray tread patch and sideways wall, when it has them.
+void paintStrays(const Scenario& s, const PinholeIntrinsics& k, test::RenderedStair& out) {
+  if (s.stray_x0 < s.stray_x1) {
+    paintRectangle(s, k, 2, s.stray_z, s.stray_x0, s.stray_x1, s.stray_y0, s.stray_y1, kTread, out);
+  }
+  if (s.wall_x0 < s.wall_x1) {
+    paintRectangle(s, k, 1, s.wall_y, s.wall_x0, s.wall_x1, s.wall_z0, s.wall_z1, kRiser, out);
   }
 }
 
@@ -50,13 +68,14 @@ void paintStrayTread(const Scenario& s, const PinholeIntrinsics& k, test::Render
 struct Result {
   StairEstimate estimate;
   SurfaceClouds clouds;
+  std::vector<SurfaceSummary> surfaces;  // the estimator's measured surfaces
 };
 
 Result run(const Scenario& s, StairModelParams params = {}) {
   const PinholeIntrinsics k = test::testIntrinsics();
   test::RenderedStair rendered;
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
-  paintStrayTread(s, k, rendered);
+  paintStrays(s, k, rendered);
   if (s.noise_k > 0.0 || s.outliers > 0.0)
     test::addDepthNoise(rendered.depth, s.noise_k, s.outliers, 7);
   Result result;
@@ -69,6 +88,7 @@ Result run(const Scenario& s, StairModelParams params = {}) {
   observation.target_from_camera = s.stair_from_camera;
   StairModelEstimator estimator(params);
   estimator.estimate(observation, result.estimate);
+  result.surfaces = estimator.debug().surfaces;
   return result;
 }
 
@@ -263,7 +283,7 @@ TEST(StairModel, UpFromTheTreadsWithoutGravity) {
   const PinholeIntrinsics k = test::testIntrinsics();
   test::RenderedStair rendered;
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
-  paintStrayTread(s, k, rendered);
+  paintStrays(s, k, rendered);
   test::addDepthNoise(rendered.depth, 1.0, 0.0, 3);
   SurfaceClouds clouds;
   test::buildTestClouds(rendered, k, 1, clouds);
@@ -351,6 +371,46 @@ TEST(StairModel, RejectsHalfMetreRise) {
   s.stair.rise = 0.5;
   const Result r = run(s);
   EXPECT_FALSE(r.estimate.detected);
+}
+
+// A "tread" above the camera (a mask on a wall or a riser, seen from below) would link to the
+// flight as one more step: a tread's top cannot be seen from below it.
+TEST(StairModel, ATreadAboveTheCameraIsNoStep) {
+  const TestStair stair;
+  Scenario s = ascendingFront(1.5, 0.6);  // eye 0.43 m up: the landing (0.51 m) is above it
+  const double beyond = stair.nosingX(stair.steps) + stair.run;
+  s.stray_x0 = beyond;
+  s.stray_x1 = beyond + 0.3;
+  s.stray_y0 = -0.4;
+  s.stray_y1 = 0.4;
+  s.stray_z = stair.treadHeight(stair.steps) + stair.rise;  // where a fifth step would be
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, stair.steps);
+  EXPECT_NEAR(r.estimate.mean_rise, stair.rise, 0.005);
+}
+
+// A side wall labelled riser faces across the flight: it is no riser of the flight and must
+// not set the typical riser's height (which decides whether a riser cut by the image border
+// is a step).
+TEST(StairModel, ASidewaysRiserIsNoRiserOfTheFlight) {
+  const TestStair stair;
+  Scenario s = ascendingFront(1.5, 1.0);
+  // A 0.6 m tall wall beside the flight, ending before the first riser.
+  s.wall_y = 0.5 * stair.width + 0.1;
+  s.wall_x0 = -0.9;
+  s.wall_x1 = -0.2;
+  s.wall_z0 = -stair.rise;
+  s.wall_z1 = 0.6;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, stair.steps);
+  // Every measured riser is one of the flight's: its position is a riser's x.
+  for (const SurfaceSummary& surface : r.surfaces) {
+    if (surface.surface == kRiser) {
+      EXPECT_GT(surface.position, -0.05);
+    }
+  }
 }
 
 }  // namespace

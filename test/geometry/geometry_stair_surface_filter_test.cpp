@@ -84,24 +84,88 @@ TEST(StairSurfaceFilter, MovesPointsToTheSurfaceTheyLieOnAndDropsTheRest) {
   EXPECT_NEAR((moved - Eigen::Vector3d(0.15, 0.0, 0.0)).norm(), 0.0, 1e-6);
 }
 
-TEST(StairSurfaceFilter, LeavesTheCloudsAloneWithoutAStairOrWhenTheStairMissesThem) {
+TEST(StairSurfaceFilter, EmptiesTheCloudsWithoutAStair) {
   SurfaceClouds clouds;
   addPoint(Eigen::Isometry3d::Identity(), {0.0, 0.0, 2.0}, kTread, 0, clouds);
+  addPoint(Eigen::Isometry3d::Identity(), {0.1, 0.0, 2.0}, kRiser, 1, clouds);
   StairSurfaceFilter filter;
   StairEstimate nothing;
-  EXPECT_FALSE(filter.apply(nothing, Eigen::Isometry3d::Identity(), clouds));
-  EXPECT_EQ(clouds.tread.size(), 1u);
+  EXPECT_TRUE(filter.apply(nothing, Eigen::Isometry3d::Identity(), clouds));
+  EXPECT_EQ(clouds.tread.size(), 0u);
+  EXPECT_EQ(clouds.riser.size(), 0u);
+  EXPECT_TRUE(clouds.tread_pixels.empty());
+  EXPECT_TRUE(clouds.riser_pixels.empty());
+  EXPECT_EQ(clouds.tread.width, 0u);
+}
 
-  // Two of three points 1 m above the stair: a wrong fit, not a description of the masks.
+TEST(StairSurfaceFilter, LeavesTheMasksOnRequestWhenTheStairMissesMostPoints) {
+  // Two of three points 1 m above the stair.
   const Eigen::Isometry3d stair_from_camera = cameraInFront();
   const Eigen::Isometry3d camera_from_stair = stair_from_camera.inverse();
   SurfaceClouds missed;
   addPoint(camera_from_stair, {0.15, 0.0, 0.0}, kTread, 0, missed);
   addPoint(camera_from_stair, {0.15, 0.0, 1.0}, kTread, 1, missed);
   addPoint(camera_from_stair, {0.0, 0.0, 0.9}, kRiser, 2, missed);
+  SurfaceClouds copy = missed;
+
+  // By default only the point on the stair stays.
+  StairSurfaceFilter filter;
+  EXPECT_TRUE(filter.apply(twoSteps(), stair_from_camera, copy));
+  EXPECT_EQ(copy.tread.size(), 1u);
+  EXPECT_EQ(copy.riser.size(), 0u);
+
+  // With min_kept_fraction 0.5 such a fit counts as wrong: the masks stand.
+  StairSurfaceFilterParams params;
+  params.min_kept_fraction = 0.5;
+  filter.setParams(params);
   EXPECT_FALSE(filter.apply(twoSteps(), stair_from_camera, missed));
   EXPECT_EQ(missed.tread.size(), 2u);
   EXPECT_EQ(missed.riser.size(), 1u);
+}
+
+TEST(StairSurfaceFilter, KeepsTheNosingsFrontFaceInTheRiser) {
+  // The upper step's riser set back 4 cm behind its nosing (x = 0.3): the tread board's front
+  // face, 2 cm below the upper tread, is 2 cm from the tread's plane and 4 cm from the riser's,
+  // and still riser.
+  const Eigen::Isometry3d stair_from_camera = cameraInFront();
+  const Eigen::Isometry3d camera_from_stair = stair_from_camera.inverse();
+  StairEstimate estimate = twoSteps();
+  estimate.steps[1].has_riser = true;
+  estimate.steps[1].riser_plane = Plane{-Eigen::Vector3d::UnitX(), 0.34};
+  SurfaceClouds clouds;
+  addPoint(camera_from_stair, {0.30, 0.0, 0.15}, kRiser, 0, clouds);  // the board's front
+  addPoint(camera_from_stair, {0.34, 0.0, 0.08}, kRiser, 1, clouds);  // the riser itself
+  addPoint(camera_from_stair, {0.25, 0.0, 0.08}, kRiser, 2, clouds);  // 9 cm in front of it
+  StairSurfaceFilter filter;
+  ASSERT_TRUE(filter.apply(estimate, stair_from_camera, clouds));
+  ASSERT_EQ(clouds.riser_pixels.size(), 2u);
+  EXPECT_EQ(clouds.riser_pixels[0].x, 0);
+  EXPECT_EQ(clouds.riser_pixels[1].x, 1);
+  EXPECT_TRUE(clouds.tread.empty());
+}
+
+// A camera just above the upper tread (0.25 m up, 1.5 m in front) sees it at a grazing angle:
+// depth noise moves points along nearly horizontal rays, so a riser point 1 cm below the
+// tread's edge is 1 cm from the tread's plane in height but far from it along its ray. And the
+// riser behind the top tread, not in the estimate, is riser, not tread.
+TEST(StairSurfaceFilter, MeasuresDistancesAlongTheRays) {
+  const Eigen::Isometry3d stair_from_camera =
+      test::cameraLookingAt(Eigen::Vector3d(-1.5, 0.0, 0.25), Eigen::Vector3d(0.3, 0.0, 0.1));
+  const Eigen::Isometry3d camera_from_stair = stair_from_camera.inverse();
+  SurfaceClouds clouds;
+  // The upper riser (the plane x = 0.3 through its nosing), 2.5 cm of depth noise behind it.
+  addPoint(camera_from_stair, {0.325, 0.0, 0.16}, kRiser, 0, clouds);
+  // Above the top tread where its visible depth (0.2 m) ends: the next riser's foot.
+  addPoint(camera_from_stair, {0.50, 0.0, 0.19}, kRiser, 1, clouds);
+  // The upper tread itself, labelled riser by the mask: moved.
+  addPoint(camera_from_stair, {0.40, 0.0, 0.17}, kRiser, 2, clouds);
+  StairSurfaceFilter filter;
+  ASSERT_TRUE(filter.apply(twoSteps(), stair_from_camera, clouds));
+  ASSERT_EQ(clouds.riser_pixels.size(), 2u);
+  EXPECT_EQ(clouds.riser_pixels[0].x, 0);
+  EXPECT_EQ(clouds.riser_pixels[1].x, 1);
+  ASSERT_EQ(clouds.tread_pixels.size(), 1u);
+  EXPECT_EQ(clouds.tread_pixels[0].x, 2);
 }
 
 double shareOnTruth(const std::vector<cv::Point>& pixels, const cv::Mat& truth,
@@ -189,7 +253,10 @@ TEST(StairSurfaceFilter, GivesTheTreadBackWhatTheRisersMaskTook) {
   const Precision p = filterRenderedStair(true);
   ASSERT_LT(p.riser_before, 0.95);
   ASSERT_LT(p.tread_before, 0.9);
-  EXPECT_GE(p.riser_after, 0.97) << "before " << p.riser_before;
+  // Tread points within the depth noise (along their rays) of the riser's plane, right behind
+  // the nosing, are as near one surface as the other: there the mask's label stands.
+  EXPECT_GE(p.riser_after, 0.95) << "before " << p.riser_before;
+  EXPECT_GT(p.riser_after, p.riser_before + 0.03);
   EXPECT_GE(p.tread_after, 0.97) << "before " << p.tread_before;
   EXPECT_GE(p.tread_kept, 0.7);
 }

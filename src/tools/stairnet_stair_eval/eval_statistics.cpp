@@ -19,9 +19,9 @@ const std::vector<DistanceBin>& reportBins() {
 }
 
 Summary summarise(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(),
-                              [](double v) { return !std::isfinite(v); }),
-               values.end());
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
+      values.end());
   Summary summary;
   summary.count = static_cast<int>(values.size());
   if (values.empty()) {
@@ -57,6 +57,10 @@ Row makeRow(const std::string& label, const std::vector<FrameResult>& frames, do
       ++row.multi_step;
       if (f.detected) ++row.detected_multi;
       if (f.detected && f.steps == f.gt_visible_steps) ++row.count_exact;
+    }
+    if (f.gt_near_steps >= 2) {
+      ++row.near_multi;
+      if (f.detected && f.near_steps == f.gt_near_steps) ++row.near_count_exact;
     }
     if (!f.detected) continue;
     if (f.direction_right) ++row.direction_right;

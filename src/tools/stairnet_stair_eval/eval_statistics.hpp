@@ -15,6 +15,9 @@ struct DistanceBin {
 };
 const std::vector<DistanceBin>& reportBins();
 
+// Steps whose nosing lies within this distance of the camera (metres) make the near count.
+constexpr double kNearRange = 3.0;
+
 // One evaluated frame.
 struct FrameResult {
   unsigned long long seed = 0;
@@ -23,6 +26,10 @@ struct FrameResult {
   int gt_visible_steps = 0;
   bool detected = false;
   int steps = 0;
+  // The same counts for the steps whose nosing is within kNearRange of the camera (the range a
+  // footstep planner plans in, where the D435i resolves a riser).
+  int gt_near_steps = 0;
+  int near_steps = 0;
   bool direction_right = false;
   // Absolute errors in metres; NaN when the estimate has no value.
   double rise_error = 0.0;
@@ -45,12 +52,14 @@ Summary summarise(std::vector<double> values);
 struct Row {
   std::string label;
   int frames = 0;
-  int with_steps = 0;       // frames with at least one visible step
-  int detected = 0;         // ... of which the stair was detected
-  int multi_step = 0;       // frames with >= 2 visible steps (a stair, not a lone surface)
-  int detected_multi = 0;   // ... of which the stair was detected
-  int count_exact = 0;      // ... with the exact step count
-  int direction_right = 0;  // detected frames with the right direction
+  int with_steps = 0;        // frames with at least one visible step
+  int detected = 0;          // ... of which the stair was detected
+  int multi_step = 0;        // frames with >= 2 visible steps (a stair, not a lone surface)
+  int detected_multi = 0;    // ... of which the stair was detected
+  int count_exact = 0;       // ... with the exact step count
+  int near_multi = 0;        // frames with >= 2 visible steps within kNearRange
+  int near_count_exact = 0;  // ... with the exact count of steps within kNearRange
+  int direction_right = 0;   // detected frames with the right direction
   Summary rise, run, width, nosing, yaw;
   double mean_geometry_ms = 0.0;
 };

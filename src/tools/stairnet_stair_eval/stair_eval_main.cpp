@@ -19,6 +19,7 @@
 
 #include "eval_statistics.hpp"
 #include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/geometry/stair_surface_filter.hpp"
 #include "stairnet/pipeline.hpp"
 #include "stairnet/stopwatch.hpp"
 #include "stairnet/surface_cloud.hpp"
@@ -95,8 +96,38 @@ Options parse(int argc, char** argv) {
 // Ground truth of one frame that the errors are measured against.
 struct Truth {
   int visible_steps = 0;
+  std::vector<int> visible;  // the visible steps' numbers (1 = lowest)
+  // Per step number (index 0 unused): the distance from the camera to its nosing segment.
+  std::vector<double> nosing_distance;
+  int near_steps = 0;  // visible steps within eval::kNearRange
   Eigen::Isometry3d stair_from_world = Eigen::Isometry3d::Identity();
 };
+
+// Distance from p to the segment ab.
+double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+
+// The true step an estimated step lies on: the nearest nosing in stair-frame x and z, when
+// within max_error (metres); 0 when none.
+int matchStep(const synth::SyntheticFrame& frame, const Truth& truth, const StairStepEstimate& step,
+              double max_error) {
+  const synth::StairLayout layout(frame.geometry.shape);
+  const Eigen::Vector3d nosing =
+      truth.stair_from_world * (0.5 * (step.nosing_start + step.nosing_end));
+  int best = 0;
+  for (int k = 1; k <= frame.geometry.shape.step_count; ++k) {
+    const double e = std::hypot(nosing.x() - layout.nosingX(k), nosing.z() - layout.treadHeight(k));
+    if (e < max_error) {
+      max_error = e;
+      best = k;
+    }
+  }
+  return best;
+}
 
 // A step counts as visible when a piece of its nosing line is in the image and its surfaces
 // cover enough pixels with valid depth (what the geometry needs to place a step).
@@ -118,10 +149,26 @@ Truth groundTruth(const synth::SyntheticFrame& frame, int min_pixels) {
       nosing_seen[static_cast<std::size_t>(line.step)] = true;
     }
   }
+  const synth::StairLayout layout(frame.geometry.shape);
+  const Eigen::Vector3d camera = frame.world_from_camera.translation();
+  truth.nosing_distance.assign(static_cast<std::size_t>(steps) + 1, NAN);
+  for (int k = 1; k <= steps; ++k) {
+    const Eigen::Vector3d a =
+        frame.geometry.world_from_stair *
+        Eigen::Vector3d(layout.nosingX(k), -layout.halfWidth(), layout.treadHeight(k));
+    const Eigen::Vector3d b =
+        frame.geometry.world_from_stair *
+        Eigen::Vector3d(layout.nosingX(k), layout.halfWidth(), layout.treadHeight(k));
+    truth.nosing_distance[static_cast<std::size_t>(k)] = segmentDistance(camera, a, b);
+  }
   for (int k = 1; k <= steps; ++k) {
     if (nosing_seen[static_cast<std::size_t>(k)] &&
         pixels[static_cast<std::size_t>(k)] >= min_pixels) {
       ++truth.visible_steps;
+      truth.visible.push_back(k);
+      if (truth.nosing_distance[static_cast<std::size_t>(k)] <= eval::kNearRange) {
+        ++truth.near_steps;
+      }
     }
   }
   return truth;
@@ -136,6 +183,16 @@ eval::FrameResult compare(const synth::SyntheticFrame& frame, const Truth& truth
   r.gt_visible_steps = truth.visible_steps;
   r.detected = estimate.detected;
   r.steps = estimate.step_count;
+  // Near count: an estimated step on a true one takes that step's distance (a nosing placed a
+  // few centimetres off must not move a step across the range's edge), others their own.
+  r.gt_near_steps = truth.near_steps;
+  for (const StairStepEstimate& step : estimate.steps) {
+    const int k = matchStep(frame, truth, step, 0.5 * std::min(shape.rise, shape.run));
+    const double distance = k > 0 ? truth.nosing_distance[static_cast<std::size_t>(k)]
+                                  : segmentDistance(frame.world_from_camera.translation(),
+                                                    step.nosing_start, step.nosing_end);
+    if (distance <= eval::kNearRange) ++r.near_steps;
+  }
   r.geometry_ms = geometry_ms;
   r.direction_right = estimate.direction ==
                       (r.gt_ascending ? StairDirection::kAscending : StairDirection::kDescending);
@@ -156,6 +213,43 @@ eval::FrameResult compare(const synth::SyntheticFrame& frame, const Truth& truth
   return r;
 }
 
+// Which true steps the estimate's steps lie on (nearest nosing in x and z; "?" when none is
+// within 5 cm), beside the visible ones: shows whether a count is off at an end or inside.
+std::string stepMatches(const synth::SyntheticFrame& frame, const Truth& truth,
+                        const StairEstimate& estimate) {
+  std::string text = "visible";
+  for (int k : truth.visible) text += " " + std::to_string(k);
+  text += " | found";
+  for (const StairStepEstimate& step : estimate.steps) {
+    const int k = matchStep(frame, truth, step, 0.05);
+    text += k > 0 ? " " + std::to_string(k) : " ?";
+  }
+  return text;
+}
+
+// Published cloud points on ground-truth pixels of their class, per class.
+struct CloudPrecision {
+  long long on_truth[2] = {0, 0};
+  long long on_background[2] = {0, 0};  // ... on no stair surface (floor, walls)
+  long long total[2] = {0, 0};
+
+  void add(const SurfaceClouds& clouds, const cv::Mat& truth_mask) {
+    const auto count = [&](const std::vector<cv::Point>& pixels, SurfaceClass surface, int slot) {
+      for (const cv::Point& p : pixels) {
+        const std::uint8_t truth = truth_mask.at<std::uint8_t>(p);
+        on_truth[slot] += truth == surface;
+        on_background[slot] += truth != kRiser && truth != kTread;
+      }
+      total[slot] += static_cast<long long>(pixels.size());
+    };
+    count(clouds.riser_pixels, kRiser, 0);
+    count(clouds.tread_pixels, kTread, 1);
+  }
+  double percent(int slot) const {
+    return total[slot] > 0 ? 100.0 * static_cast<double>(on_truth[slot]) / total[slot] : NAN;
+  }
+};
+
 void printRows(const std::string& title, const std::vector<eval::FrameResult>& frames,
                std::vector<eval::Row>& rows) {
   rows.clear();
@@ -167,20 +261,21 @@ void printRows(const std::string& title, const std::vector<eval::FrameResult>& f
   std::printf("\n%s\n", title.c_str());
   // Detection rate: frames with at least two visible steps (one lone surface is no stair);
   // count exact among those; errors and direction over the detected frames.
-  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %6s | %-6s %-6s | %5s\n",
+  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %-13s | %6s | %-6s %-6s | %5s\n",
               "distance", "frames", ">=2vis", "detect", "rise mm", "run mm", "width mm", "count",
-              "dir", "nosing", "yaw", "ms");
-  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %6s | %-6s %-6s | %5s\n", "", "",
-              "steps", "%", "med / p95", "med / p95", "med / p95", "exact%", "right%", "med mm",
-              "med deg", "mean");
+              "count <= 3 m", "dir", "nosing", "yaw", "ms");
+  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %-13s | %6s | %-6s %-6s | %5s\n",
+              "", "", "steps", "%", "med / p95", "med / p95", "med / p95", "exact%",
+              "frames exact%", "right%", "med mm", "med deg", "mean");
   const auto percent = [](int a, int b) { return b > 0 ? 100.0 * a / b : NAN; };
   for (const eval::Row& row : rows) {
     std::printf(
         "%-10s %6d %6d %5.1f%% | %5.1f / %5.1f | %5.1f / %5.1f | %5.1f / %5.1f | %5.1f%% | "
-        "%5.1f%% | %6.1f %6.2f | %5.2f\n",
+        "%5d %5.1f%% | %5.1f%% | %6.1f %6.2f | %5.2f\n",
         row.label.c_str(), row.frames, row.multi_step, percent(row.detected_multi, row.multi_step),
         1e3 * row.rise.median, 1e3 * row.rise.p95, 1e3 * row.run.median, 1e3 * row.run.p95,
         1e3 * row.width.median, 1e3 * row.width.p95, percent(row.count_exact, row.multi_step),
+        row.near_multi, percent(row.near_count_exact, row.near_multi),
         percent(row.direction_right, row.detected), 1e3 * row.nosing.median, row.yaw.median,
         row.mean_geometry_ms);
   }
@@ -357,6 +452,11 @@ int run(const Options& options) {
   }
 
   std::vector<eval::FrameResult> gt_results, net_results;
+  // The network's clouds as the node publishes them: the masks' points, and with ~filter_clouds
+  // those on the estimated stair's surfaces.
+  CloudPrecision mask_precision, filtered_precision;
+  StairSurfaceFilter surface_filter;
+  SurfaceClouds filtered_clouds;
   SurfaceClouds clouds;
   StairEstimate estimate;
   std::vector<StairLine> lines;
@@ -417,6 +517,25 @@ int run(const Options& options) {
       Stopwatch net_watch;
       estimator.estimate(observation, estimate);
       eval::FrameResult net = compare(frame, truth, estimate, net_watch.lap());
+      mask_precision.add(detection.clouds, frame.class_mask);
+      filtered_clouds = detection.clouds;
+      surface_filter.apply(estimate, frame.world_from_camera, filtered_clouds);
+      if (options.only >= 0) {
+        // Filtered points: tread blue, riser red; on a pixel of another class white / green.
+        cv::Mat view(frame.bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+        for (const cv::Point& p : filtered_clouds.tread_pixels) {
+          const bool right = frame.class_mask.at<std::uint8_t>(p) == kTread;
+          view.at<cv::Vec3b>(p) = right ? cv::Vec3b(255, 0, 0) : cv::Vec3b(255, 255, 255);
+        }
+        for (const cv::Point& p : filtered_clouds.riser_pixels) {
+          const bool right = frame.class_mask.at<std::uint8_t>(p) == kRiser;
+          view.at<cv::Vec3b>(p) = right ? cv::Vec3b(0, 0, 255) : cv::Vec3b(0, 255, 0);
+        }
+        cv::imwrite("/tmp/stair_eval_filtered.png", view);
+      }
+      CloudPrecision frame_precision;
+      frame_precision.add(filtered_clouds, frame.class_mask);
+      filtered_precision.add(filtered_clouds, frame.class_mask);
       net.seed = seed;
       net_results.push_back(net);
       if (options.only >= 0) {
@@ -431,13 +550,19 @@ int run(const Options& options) {
               2);
         }
         cv::imwrite("/tmp/stair_eval_network.png", overlay);
+        cv::Mat depth_view;
+        frame.depth_mm.convertTo(depth_view, CV_8U, 255.0 / 4000.0);
+        cv::imwrite("/tmp/stair_eval_depth.png", depth_view);
         dumpScene(frame, truth, estimate, estimator);
       }
       if (options.verbose) {
         std::printf(
-            "          network: det %d steps %d dir %s rise %.1f run %.1f mm nosing %.1f mm\n",
-            net.detected, net.steps, stairDirectionName(estimate.direction), 1e3 * net.rise_error,
-            1e3 * net.run_error, 1e3 * net.nosing_error);
+            "          network: det %d steps %d (near %d of %d) dir %s rise %.1f run %.1f mm "
+            "nosing %.1f mm | tread points %lld on tread %.1f %% background %lld | %s\n",
+            net.detected, net.steps, net.near_steps, net.gt_near_steps,
+            stairDirectionName(estimate.direction), 1e3 * net.rise_error, 1e3 * net.run_error,
+            1e3 * net.nosing_error, frame_precision.total[1], frame_precision.percent(1),
+            frame_precision.on_background[1], stepMatches(frame, truth, estimate).c_str());
       }
     }
   }
@@ -452,6 +577,17 @@ int run(const Options& options) {
   if (pipeline) {
     printRows("(b) network masks and lines (" + options.model + ")", net_results, net_rows);
     pass = checkTargets(net_rows[eval::reportBins().size()], true) && pass;
+    std::printf(
+        "cloud points on ground-truth pixels of their class (all frames): masks riser %.1f %% "
+        "tread %.1f %%; filtered to the stair (~filter_clouds) riser %.1f %% tread %.1f %% "
+        "(off the stair: riser %.1f %% tread %.1f %%; keeps riser %.1f %% tread %.1f %% of the "
+        "masks' right points)\n",
+        mask_precision.percent(0), mask_precision.percent(1), filtered_precision.percent(0),
+        filtered_precision.percent(1),
+        100.0 * filtered_precision.on_background[0] / std::max(1LL, filtered_precision.total[0]),
+        100.0 * filtered_precision.on_background[1] / std::max(1LL, filtered_precision.total[1]),
+        100.0 * filtered_precision.on_truth[0] / std::max(1LL, mask_precision.on_truth[0]),
+        100.0 * filtered_precision.on_truth[1] / std::max(1LL, mask_precision.on_truth[1]));
   }
   if (!options.json.empty()) {
     std::ofstream out(options.json);
