@@ -402,9 +402,11 @@ class StairNetBagTest(unittest.TestCase):
         if total:
             print("%s points on ground-truth %s pixels: %d of %d (%.1f %%)" % (
                 name, name, on_ground_truth, total, 100.0 * on_ground_truth / total))
-        # Issue 5 asks for >= 95 % with the demo model; that measures the model's quality, so it
-        # is asserted only on request (STAIRNET_CHECK_PRECISION=1) and printed otherwise.
-        if self.demo_model and os.environ.get("STAIRNET_CHECK_PRECISION") == "1":
+        # Issue 5 asks for >= 95 % with the demo model (the clouds filtered to the frame's stair,
+        # as this launch file configures them). The tiny random-weight model that stands in when
+        # the demo model is not bundled has no precision to check; STAIRNET_CHECK_PRECISION=0
+        # skips the check for another model.
+        if self.demo_model and os.environ.get("STAIRNET_CHECK_PRECISION", "1") != "0":
             self.assertGreater(total, 0, "the demo model found no %s points" % name)
             self.assertGreaterEqual(on_ground_truth, 0.95 * total)
 

@@ -18,7 +18,7 @@ struct StairSurfaceFilterParams {
   double plane_distance_per_m2 = 0.006;
   // ... and inside the surface's extent widened by this margin (metres): a tread from its
   // nosing to the next riser, a riser from the tread below it to its nosing.
-  double extent_margin = 0.03;
+  double extent_margin = 0.015;
   // A riser reaches this far below its nosing at the nosing's own line too (metres): the front
   // face of a tread board that overhangs the riser is riser, not tread.
   double nosing_face_height = 0.05;
