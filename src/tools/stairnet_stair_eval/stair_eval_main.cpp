@@ -321,6 +321,8 @@ void writeJson(std::ostream& out, const std::string& name, const std::vector<eva
         << ", \"multi_step_frames\": " << r.multi_step
         << ", \"detected_multi_step\": " << r.detected_multi
         << ", \"step_count_exact\": " << r.count_exact
+        << ", \"near_multi_step_frames\": " << r.near_multi
+        << ", \"near_step_count_exact\": " << r.near_count_exact
         << ", \"direction_right\": " << r.direction_right
         << ", \"rise_error_m\": " << summary(r.rise) << ", \"run_error_m\": " << summary(r.run)
         << ", \"width_error_m\": " << summary(r.width)
