@@ -37,6 +37,7 @@ struct GeometryFixture {
     observation.clouds = &clouds;
     observation.intrinsics = intrinsics;
     observation.target_from_camera = frame.world_from_camera;
+    observation.depth = &frame.depth_mm;
   }
 };
 

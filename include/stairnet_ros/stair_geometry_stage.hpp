@@ -80,10 +80,12 @@ class StairGeometryStage {
   // becomes the image's; header.frame_id the frame the geometry is in, and the lines' 3D
   // endpoints are moved into it). Appends the "stair_geometry" markers to `markers` (may be null);
   // fills `tracked` (may be null; returns whether it holds a tracked model to publish).
+  // depth (may be null): the depth image the clouds came from (StairObservation::depth).
   bool process(const stairnet::Detection& detection,
                const stairnet::PinholeIntrinsics& depth_intrinsics, const cv::Size& color_size,
                const std_msgs::Header& camera_header, StairModel& model,
-               visualization_msgs::MarkerArray* markers, StairModel* tracked);
+               visualization_msgs::MarkerArray* markers, StairModel* tracked,
+               const cv::Mat* depth = nullptr);
 
   // After process(): keeps the points of `clouds` (the frame's, depth optical frame) that lie
   // on the frame's stair (StairSurfaceFilter; none when the frame had no stair). Returns false,

@@ -28,6 +28,15 @@ constexpr double kMinTreadBelowCamera = 0.03;
 // flight (degrees).
 constexpr double kMaxRiserYawDeg = 30.0;
 
+// The floor test of a tread seen without a riser: depth samples across its width this far
+// (metres) in front of its front edge, on its plane give or take the depth noise (metres, and
+// per square metre of depth); the plane goes on when this share of them lies on it.
+constexpr int kFrontSamples = 15;
+constexpr double kFrontProbe = 0.06;
+constexpr double kFrontPlaneDistance = 0.015;
+constexpr double kFrontPlaneDistancePerM2 = 0.006;
+constexpr double kFrontContinuesShare = 0.7;
+
 // Smallest positive column step between consecutive points of one row: the cloud's stride.
 int detectStride(const SurfaceClouds& clouds) {
   int best = 0;
@@ -518,7 +527,7 @@ struct StairModelEstimator::Impl {
 
   // Treads and risers -> steps (climbing order): a riser belongs to the tread whose front edge
   // sits on its top.
-  void buildSteps() {
+  void buildSteps(const Axes& axes) {
     steps.clear();
     const double tolerance = params.surface_match_distance;
     std::vector<int> riser_of_tread(treads.size(), -1);
@@ -612,6 +621,10 @@ struct StairModelEstimator::Impl {
         sum += (riser.position - overhang) / std::max(var, 1e-8);
         weights += 1.0 / std::max(var, 1e-8);
       }
+      if (step.riser < 0 && weights > 0.0 && surfaceGoesOnPastFront(tread, axes)) {
+        // Its front edge is only where the mask stops: the floor, not a step.
+        continue;
+      }
       if (weights > 0.0) {
         step.nosing_x = sum / weights;
         step.nosing_stddev = 1.0 / std::sqrt(weights);
@@ -666,6 +679,39 @@ struct StairModelEstimator::Impl {
     }
     std::sort(steps.begin(), steps.end(),
               [](const StepBuild& a, const StepBuild& b) { return a.height < b.height; });
+  }
+
+  // True when the depth image shows the tread's plane going on in front of its front edge
+  // (kFrontProbe beyond it, across its width): at a nosing the surface ends and the rays there
+  // reach the riser or the step below, farther away.
+  bool surfaceGoesOnPastFront(const Surface& tread, const Axes& axes) const {
+    const cv::Mat* depth = observation.depth;
+    if (depth == nullptr || depth->empty() || !tread.low_edge.real() ||
+        (depth->type() != CV_16UC1 && depth->type() != CV_32FC1)) {
+      return false;
+    }
+    const PinholeIntrinsics& k = observation.intrinsics;
+    const Eigen::Isometry3d camera_from_target = observation.target_from_camera.inverse();
+    const double y_low = tread.right_edge.valid ? tread.right_edge.value : tread.lateral_centre;
+    const double y_high = tread.left_edge.valid ? tread.left_edge.value : tread.lateral_centre;
+    int valid = 0, on_plane = 0;
+    for (int s = 0; s < kFrontSamples; ++s) {
+      const double y = y_low + (s + 0.5) / kFrontSamples * (y_high - y_low);
+      const Eigen::Vector3d p =
+          camera_from_target *
+          axes.fromFrame(tread.low_edge.value - kFrontProbe, y, tread.position);
+      if (!(p.z() > 0.0)) continue;
+      const int u = static_cast<int>(std::lround(k.fx * p.x() / p.z() + k.cx));
+      const int v = static_cast<int>(std::lround(k.fy * p.y() / p.z() + k.cy));
+      if (u < 0 || v < 0 || u >= depth->cols || v >= depth->rows) continue;
+      const double measured = depth->type() == CV_16UC1 ? 0.001 * depth->at<std::uint16_t>(v, u)
+                                                        : depth->at<float>(v, u);
+      if (!(measured > 0.0) || !std::isfinite(measured)) continue;
+      ++valid;
+      const double tolerance = kFrontPlaneDistance + kFrontPlaneDistancePerM2 * p.z() * p.z();
+      on_plane += std::abs(measured - p.z()) <= tolerance;
+    }
+    return valid >= kFrontSamples / 2 && on_plane >= kFrontContinuesShare * valid;
   }
 
   void setLateral(StepBuild& step, const Surface& s) const {
@@ -829,7 +875,7 @@ struct StairModelEstimator::Impl {
         self.debug_.surfaces.push_back(summary);
       }
     }
-    buildSteps();
+    buildSteps(axes);
     refineNosingsWithLines(axes);
     fillEstimate(axes, sign, estimate);
     self.debug_.model_ms = watch.lap();

@@ -188,7 +188,7 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
                                  const stairnet::PinholeIntrinsics& depth_intrinsics,
                                  const cv::Size& color_size, const std_msgs::Header& camera_header,
                                  StairModel& model, visualization_msgs::MarkerArray* markers,
-                                 StairModel* tracked) {
+                                 StairModel* tracked, const cv::Mat* depth) {
   if (!params_.enabled) return false;
   stairnet::Stopwatch watch;
   const FrameGeometry geometry = frameGeometry(camera_header);
@@ -200,6 +200,7 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   observation.target_from_camera = geometry.target_from_camera;
   observation.gravity = geometry.gravity;
   observation.gravity_aligned = geometry.source != GravitySource::kNone;
+  observation.depth = depth;
   estimator_.estimate(observation, estimate_);
   target_from_camera_ = geometry.target_from_camera;
 

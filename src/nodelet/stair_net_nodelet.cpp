@@ -528,7 +528,7 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   if (with_depth && geometry_) {
     tracked = boost::make_shared<StairModel>();
     if (!geometry_->process(detection_, frame.depth_intrinsics, input.image.size(), header, *model,
-                            markers.get(), tracked.get())) {
+                            markers.get(), tracked.get(), &input.depth)) {
       tracked.reset();
     }
     // The published clouds: the points on the stair's surfaces when there is a stair.

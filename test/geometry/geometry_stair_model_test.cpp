@@ -27,6 +27,8 @@ struct Scenario {
   // A vertical patch facing sideways (a side wall) labelled riser: the plane y = wall_y, x and z
   // ranges; none when wall_x0 >= wall_x1.
   double wall_y = 0.0, wall_x0 = 0.0, wall_x1 = 0.0, wall_z0 = 0.0, wall_z1 = 0.0;
+  // Give the estimator the depth image (StairObservation::depth).
+  bool with_depth_image = false;
 };
 
 // Paints an axis-aligned rectangle of the stair frame, labelled `surface`, into the rendering
@@ -86,6 +88,7 @@ Result run(const Scenario& s, StairModelParams params = {}) {
   observation.lines = s.with_lines ? &lines : nullptr;
   observation.intrinsics = k;
   observation.target_from_camera = s.stair_from_camera;
+  observation.depth = s.with_depth_image ? &rendered.depth : nullptr;
   StairModelEstimator estimator(params);
   estimator.estimate(observation, result.estimate);
   result.surfaces = estimator.debug().surfaces;
@@ -388,6 +391,24 @@ TEST(StairModel, ATreadAboveTheCameraIsNoStep) {
   ASSERT_TRUE(r.estimate.detected);
   EXPECT_EQ(r.estimate.step_count, stair.steps);
   EXPECT_NEAR(r.estimate.mean_rise, stair.rise, 0.005);
+}
+
+// The floor in front of the flight labelled tread, one run deep: without a riser it would pass
+// for a step below the first (plausible rise and run). The depth image shows the floor going on
+// past the mask's front edge, where a nosing would end.
+TEST(StairModel, AFloorPatchLabelledTreadIsNoStepWhereTheDepthShowsTheFloorGoingOn) {
+  const TestStair stair;
+  Scenario s = ascendingFront(1.8, 1.2);
+  s.stray_x0 = -stair.run - 0.02;
+  s.stray_x1 = -0.02;
+  s.stray_y0 = -0.4;
+  s.stray_y1 = 0.4;
+  s.stray_z = -stair.rise + 0.001;  // just above the floor, so that it is painted over it
+  s.with_depth_image = true;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, stair.steps);
+  EXPECT_NEAR(r.estimate.stair_pose.translation().x(), 0.0, 0.02);
 }
 
 // A side wall labelled riser faces across the flight: it is no riser of the flight and must

@@ -70,6 +70,10 @@ struct StairObservation {
   // frame of a roughly level camera: +y) and up is taken from the treads' normals.
   Eigen::Vector3d gravity = -Eigen::Vector3d::UnitZ();
   bool gravity_aligned = true;
+  // Optional: the depth image the clouds came from (CV_16UC1 mm or CV_32FC1 m, `intrinsics`).
+  // With it, a tread seen without its riser is a step only where its surface ends at its front
+  // edge: the floor a mask labels tread goes on past the mask's edge.
+  const cv::Mat* depth = nullptr;
 };
 
 // A measured surface in the stair frame (x climbing, y left, z up; target-frame origin).

@@ -474,6 +474,7 @@ int run(const Options& options) {
     observation.target_from_camera = frame.world_from_camera;
     observation.gravity = -Eigen::Vector3d::UnitZ();
     observation.gravity_aligned = true;
+    observation.depth = &frame.depth_mm;
 
     // (a) Ground-truth masks, noisy depth.
     cloud_builder.build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR,
