@@ -883,19 +883,28 @@ struct StairModelEstimator::Impl {
 
   // An end step of the chain whose rise is far from the others' is a stray surface that happens
   // to link (a box, a ledge), not a step of the flight: real flights have uniform rises.
+  // The same for runs: a floor patch before the flight links with one rise but its "nosing" is
+  // where its mask ends.
   void trimFlight(std::vector<StepBuild>& flight) const {
+    const auto off = [](double value, double typical) {
+      return std::abs(value - typical) > std::max(0.25 * typical, 0.03);
+    };
     while (flight.size() >= 4) {
-      std::vector<double> rises;
+      std::vector<double> rises, runs;
       for (std::size_t i = 2; i + 1 < flight.size(); ++i) {
         rises.push_back(flight[i].height - flight[i - 1].height);
+        runs.push_back(flight[i].nosing_x - flight[i - 1].nosing_x);
       }
-      const double typical = median(rises);
-      const double tolerance = std::max(0.25 * typical, 0.03);
-      const double first = flight[1].height - flight[0].height;
-      const double last = flight[flight.size() - 1].height - flight[flight.size() - 2].height;
-      if (std::abs(first - typical) > tolerance) {
+      const double typical_rise = median(rises);
+      const double typical_run = median(runs);
+      const std::size_t n = flight.size();
+      const bool first_off = off(flight[1].height - flight[0].height, typical_rise) ||
+                             off(flight[1].nosing_x - flight[0].nosing_x, typical_run);
+      const bool last_off = off(flight[n - 1].height - flight[n - 2].height, typical_rise) ||
+                            off(flight[n - 1].nosing_x - flight[n - 2].nosing_x, typical_run);
+      if (first_off) {
         flight.erase(flight.begin());
-      } else if (std::abs(last - typical) > tolerance) {
+      } else if (last_off) {
         flight.pop_back();
       } else {
         break;

@@ -411,6 +411,23 @@ TEST(StairModel, AFloorPatchLabelledTreadIsNoStepWhereTheDepthShowsTheFloorGoing
   EXPECT_NEAR(r.estimate.stair_pose.translation().x(), 0.0, 0.02);
 }
 
+// Without the depth image, the floor patch before the flight links with one rise, but its
+// "nosing" (where its mask ends) is far from a run in front of the first: real flights have
+// uniform runs.
+TEST(StairModel, AFloorPatchWithAnOddRunIsNoStep) {
+  const TestStair stair;
+  Scenario s = ascendingFront(1.8, 1.2);
+  s.stray_x0 = -0.47;
+  s.stray_x1 = -0.02;
+  s.stray_y0 = -0.4;
+  s.stray_y1 = 0.4;
+  s.stray_z = -stair.rise + 0.001;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, stair.steps);
+  EXPECT_NEAR(r.estimate.mean_run, stair.run, 0.005);
+}
+
 // A side wall labelled riser faces across the flight: it is no riser of the flight and must
 // not set the typical riser's height (which decides whether a riser cut by the image border
 // is a step).
