@@ -140,7 +140,12 @@ FrameGeometry StairGeometryStage::frameGeometry(const std_msgs::Header& camera_h
       geometry.target_from_camera = tf2::transformToEigen(t);
       geometry.gravity = -Eigen::Vector3d::UnitZ();
       geometry.source = GravitySource::kTf;
-      if (!params_.gravity_frame.empty() && params_.gravity_frame != params_.target_frame) {
+      // A gravity frame tf has never heard of (a robot without odometry) costs no wait.
+      if (!params_.gravity_frame.empty() && params_.gravity_frame != params_.target_frame &&
+          !tf_->_frameExists(params_.gravity_frame)) {
+        problem = "gravity from " + params_.target_frame + "'s -z: tf has no frame " +
+                  params_.gravity_frame;
+      } else if (!params_.gravity_frame.empty() && params_.gravity_frame != params_.target_frame) {
         try {
           const geometry_msgs::TransformStamped g =
               lookupWithin(*tf_, params_.target_frame, params_.gravity_frame, camera_header.stamp,

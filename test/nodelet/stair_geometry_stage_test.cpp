@@ -102,6 +102,44 @@ TEST_F(StairGeometryStageTest, TargetFrameFromTfAndTrackedInOdom) {
   EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::OK) << status.message;
 }
 
+// A legged robot's base_link pitches as it walks: gravity comes from odom (level), so the
+// treads stay level in the world though base_link is tilted 4 degrees.
+TEST_F(StairGeometryStageTest, GravityFromTheGravityFrameNotTheTiltedTargetFrame) {
+  const Scene scene;  // rendered in the level frame, which is odom here
+  const Eigen::Isometry3d odom_from_base(
+      Eigen::AngleAxisd(4.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()));
+  auto tf = std::make_shared<tf2_ros::Buffer>();
+  tf->setTransform(transform(odom_from_base.inverse() * scene.base_from_camera, "base_link",
+                             "camera_color_optical_frame"),
+                   "test", true);
+  tf->setTransform(transform(odom_from_base, "odom", "base_link"), "test", true);
+  const Eigen::Vector3d up_in_base = odom_from_base.linear().transpose() * Eigen::Vector3d::UnitZ();
+  for (const bool from_odom : {true, false}) {
+    StairGeometryParams params;
+    params.track = false;
+    if (!from_odom) params.gravity_frame.clear();
+    StairGeometryStage stage(params, tf);
+    StairModel model;
+    stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), cameraHeader(100.0),
+                  model, nullptr, nullptr);
+    EXPECT_EQ(model.header.frame_id, "base_link");
+    if (from_odom) {
+      ASSERT_TRUE(model.detected);
+      EXPECT_EQ(model.step_count, static_cast<std::uint32_t>(scene.stair.steps));
+      EXPECT_NEAR(model.mean_rise, scene.stair.rise, 0.003);
+      EXPECT_NEAR(model.mean_run, scene.stair.run, 0.003);
+      const Eigen::Vector3d normal(model.steps[1].tread_plane[0], model.steps[1].tread_plane[1],
+                                   model.steps[1].tread_plane[2]);
+      EXPECT_NEAR(normal.dot(up_in_base), 1.0, 1e-6);
+    } else if (model.detected) {
+      // base_link's -z as gravity: the treads are held 4 degrees off level.
+      const Eigen::Vector3d normal(model.steps[0].tread_plane[0], model.steps[0].tread_plane[1],
+                                   model.steps[0].tread_plane[2]);
+      EXPECT_LT(normal.dot(up_in_base), std::cos(3.0 * M_PI / 180.0));
+    }
+  }
+}
+
 TEST_F(StairGeometryStageTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
   // The stair stands at odom's origin; the robot walks towards it (and a little sideways), its
   // camera fixed on base_link. Each frame is rendered from the camera's pose in odom.
