@@ -57,7 +57,7 @@ max_rise: 0.30
 min_run: 0.15
 max_run: 0.50
 min_surface_pixels: 400     # pixels a tread/riser needs (at cloud_stride 1)
-filter_clouds: false        # true: riser/tread clouds keep only points on the 3D stair (~2.5 ms per 100k points)
+filter_clouds: false        # true: riser/tread clouds keep only points on the 3D stair (~4-5 ms per 100k points)
 track_stairs: true
 track_timeout: 2.0          # s without a detection before a tracked stair is forgotten
 track_min_hits: 2           # detections before a track is published
