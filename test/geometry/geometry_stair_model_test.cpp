@@ -396,14 +396,22 @@ TEST(StairModel, ATreadAboveTheCameraIsNoStep) {
 // The floor in front of the flight labelled tread, one run deep: without a riser it would pass
 // for a step below the first (plausible rise and run). The depth image shows the floor going on
 // past the mask's front edge, where a nosing would end.
-TEST(StairModel, AFloorPatchLabelledTreadIsNoStepWhereTheDepthShowsTheFloorGoingOn) {
+// The view from above the flight with the floor in front of the first riser labelled tread,
+// `depth` metres deep (from 2 cm before the riser).
+Scenario floorPatchBefore(double depth) {
   const TestStair stair;
   Scenario s = ascendingFront(1.8, 1.2);
-  s.stray_x0 = -stair.run - 0.02;
+  s.stray_x0 = -depth - 0.02;
   s.stray_x1 = -0.02;
   s.stray_y0 = -0.4;
   s.stray_y1 = 0.4;
   s.stray_z = -stair.rise + 0.001;  // just above the floor, so that it is painted over it
+  return s;
+}
+
+TEST(StairModel, AFloorPatchLabelledTreadIsNoStepWhereTheDepthShowsTheFloorGoingOn) {
+  const TestStair stair;
+  Scenario s = floorPatchBefore(stair.run);
   s.with_depth_image = true;
   const Result r = run(s);
   ASSERT_TRUE(r.estimate.detected);
@@ -416,13 +424,7 @@ TEST(StairModel, AFloorPatchLabelledTreadIsNoStepWhereTheDepthShowsTheFloorGoing
 // uniform runs.
 TEST(StairModel, AFloorPatchWithAnOddRunIsNoStep) {
   const TestStair stair;
-  Scenario s = ascendingFront(1.8, 1.2);
-  s.stray_x0 = -0.47;
-  s.stray_x1 = -0.02;
-  s.stray_y0 = -0.4;
-  s.stray_y1 = 0.4;
-  s.stray_z = -stair.rise + 0.001;
-  const Result r = run(s);
+  const Result r = run(floorPatchBefore(0.45));
   ASSERT_TRUE(r.estimate.detected);
   EXPECT_EQ(r.estimate.step_count, stair.steps);
   EXPECT_NEAR(r.estimate.mean_run, stair.run, 0.005);
