@@ -53,7 +53,6 @@ class DepthLookup {
   double scale_y_ = 1.0;
   double min_depth_ = 0.0;
   double max_depth_ = 0.0;
-  bool millimetres_ = true;
   // Scratch for medians, kept between calls so lookups do not allocate once warmed up.
   mutable std::vector<float> samples_;
 };

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "stairnet/depth_pixel.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
 #include "stairnet/stopwatch.hpp"
 
@@ -686,14 +687,11 @@ struct StairModelEstimator::Impl {
   // reach the riser or the step below, farther away.
   bool surfaceGoesOnPastFront(const Surface& tread, const Axes& axes) const {
     const cv::Mat* depth = observation.depth;
-    if (depth == nullptr || depth->empty() || !tread.low_edge.real() ||
-        (depth->type() != CV_16UC1 && depth->type() != CV_32FC1)) {
-      return false;
-    }
+    if (depth == nullptr || depth->empty() || !tread.low_edge.real()) return false;
     const PinholeIntrinsics& k = observation.intrinsics;
     const Eigen::Isometry3d camera_from_target = observation.target_from_camera.inverse();
-    const double y_low = tread.right_edge.valid ? tread.right_edge.value : tread.lateral_centre;
-    const double y_high = tread.left_edge.valid ? tread.left_edge.value : tread.lateral_centre;
+    double y_low = 0.0, y_high = 0.0;
+    lateralRange(tread, y_low, y_high);
     int valid = 0, on_plane = 0;
     for (int s = 0; s < kFrontSamples; ++s) {
       const double y = y_low + (s + 0.5) / kFrontSamples * (y_high - y_low);
@@ -703,10 +701,8 @@ struct StairModelEstimator::Impl {
       if (!(p.z() > 0.0)) continue;
       const int u = static_cast<int>(std::lround(k.fx * p.x() / p.z() + k.cx));
       const int v = static_cast<int>(std::lround(k.fy * p.y() / p.z() + k.cy));
-      if (u < 0 || v < 0 || u >= depth->cols || v >= depth->rows) continue;
-      const double measured = depth->type() == CV_16UC1 ? 0.001 * depth->at<std::uint16_t>(v, u)
-                                                        : depth->at<float>(v, u);
-      if (!(measured > 0.0) || !std::isfinite(measured)) continue;
+      const double measured = depthMetres(*depth, u, v);
+      if (std::isnan(measured)) continue;
       ++valid;
       const double tolerance = kFrontPlaneDistance + kFrontPlaneDistancePerM2 * p.z() * p.z();
       on_plane += std::abs(measured - p.z()) <= tolerance;
@@ -714,9 +710,14 @@ struct StairModelEstimator::Impl {
     return valid >= kFrontSamples / 2 && on_plane >= kFrontContinuesShare * valid;
   }
 
+  // A surface's lateral (stair-frame y) extent: its edges, or its centre where one is unknown.
+  static void lateralRange(const Surface& s, double& y_low, double& y_high) {
+    y_low = s.right_edge.valid ? s.right_edge.value : s.lateral_centre;
+    y_high = s.left_edge.valid ? s.left_edge.value : s.lateral_centre;
+  }
+
   void setLateral(StepBuild& step, const Surface& s) const {
-    step.y_low = s.right_edge.valid ? s.right_edge.value : s.lateral_centre;
-    step.y_high = s.left_edge.valid ? s.left_edge.value : s.lateral_centre;
+    lateralRange(s, step.y_low, step.y_high);
     if (s.right_edge.real() && s.left_edge.real()) {
       step.width = step.y_high - step.y_low;
       step.width_stddev = std::hypot(s.right_edge.stddev, s.left_edge.stddev);

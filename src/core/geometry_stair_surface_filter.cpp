@@ -25,10 +25,7 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
                                SurfaceClouds& clouds) {
   if (!estimate.detected || estimate.steps.empty()) {
     // No stair: no point lies on one.
-    clouds.riser.clear();
-    clouds.tread.clear();
-    clouds.riser_pixels.clear();
-    clouds.tread_pixels.clear();
+    clouds.clear();
     finishCloud(clouds.riser);
     finishCloud(clouds.tread);
     return true;
@@ -174,12 +171,12 @@ float StairSurfaceFilter::riserDistance(const Eigen::Vector3f& p,
 
 int StairSurfaceFilter::classify(const Eigen::Vector3f& camera_point, SurfaceClass labelled,
                                  const Eigen::Matrix<float, 3, 4>& stair_from_camera) const {
-  const Eigen::Vector3f p =
-      stair_from_camera.leftCols<3>() * camera_point + stair_from_camera.col(3);
   // Depth noise moves a point along its ray: distances are how far along it the point would
   // have to move to reach a surface (a tread seen at a grazing angle is far along the ray from a
   // riser point just below its edge, though near in height).
-  const Eigen::Vector3f ray = (stair_from_camera.leftCols<3>() * camera_point).normalized();
+  const Eigen::Vector3f from_camera = stair_from_camera.leftCols<3>() * camera_point;
+  const Eigen::Vector3f p = from_camera + stair_from_camera.col(3);
+  const Eigen::Vector3f ray = from_camera.normalized();
   const float depth_sq = camera_point.z() * camera_point.z();
   const auto tolerance =
       static_cast<float>(params_.plane_distance + params_.plane_distance_per_m2 * depth_sq);

@@ -14,14 +14,12 @@ std::string sizeText(const cv::Mat& image) {
   return std::to_string(image.cols) + "x" + std::to_string(image.rows);
 }
 
-using RgbColor = ClassColor;
-
 // Where point colours come from; a template parameter so that the per-pixel loop has no
 // colour-mode branches.
 enum class ColorSource { kClass, kRgb, kBgr, kGray };
 
 template <ColorSource kSource>
-RgbColor pixelColor(const uchar* row, int u, bool is_riser) {
+ClassColor pixelColor(const uchar* row, int u, bool is_riser) {
   if constexpr (kSource == ColorSource::kClass) {
     return is_riser ? kRiserColor : kTreadColor;
   } else if constexpr (kSource == ColorSource::kGray) {
@@ -58,7 +56,7 @@ void backProject(const cv::Mat& class_mask, const cv::Mat& depth, const cv::Mat&
       const float z = static_cast<float>(depth_row[u]) * kToMetres;
       if (!(z >= min_depth && z <= max_depth) || z <= 0.0f) continue;
       const bool is_riser = surface == kRiser;
-      const RgbColor rgb = pixelColor<kSource>(color_row, u, is_riser);
+      const ClassColor rgb = pixelColor<kSource>(color_row, u, is_riser);
       const float x = (static_cast<float>(u) - camera.cx) * camera.inv_fx * z;
       (is_riser ? clouds.riser : clouds.tread)
           .points.emplace_back(x, ray_y * z, z, rgb.r, rgb.g, rgb.b);

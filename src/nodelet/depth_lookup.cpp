@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "stairnet/depth_pixel.hpp"
+
 namespace stairnet_ros {
 namespace {
 
@@ -33,7 +35,6 @@ void DepthLookup::reset(const cv::Mat& depth, const stairnet::PinholeIntrinsics&
   }
   depth_ = depth;
   intrinsics_ = intrinsics;
-  millimetres_ = depth.type() == CV_16UC1;
   scale_x_ = static_cast<double>(depth.cols) / color_size.width;
   scale_y_ = static_cast<double>(depth.rows) / color_size.height;
   min_depth_ = min_depth;
@@ -41,16 +42,9 @@ void DepthLookup::reset(const cv::Mat& depth, const stairnet::PinholeIntrinsics&
 }
 
 float DepthLookup::depthAt(int col, int row) const {
-  if (col < 0 || row < 0 || col >= depth_.cols || row >= depth_.rows) {
-    return kNaN;
-  }
-  const float z =
-      millimetres_ ? depth_.at<std::uint16_t>(row, col) * 0.001f : depth_.at<float>(row, col);
+  const float z = stairnet::depthMetres(depth_, col, row);
   // The negated comparison also rejects NaN.
-  if (!(z >= min_depth_ && z <= max_depth_) || z <= 0.0f) {
-    return kNaN;
-  }
-  return z;
+  return z >= min_depth_ && z <= max_depth_ ? z : kNaN;
 }
 
 cv::Point2f DepthLookup::toDepthCoordinates(cv::Point2f color_point) const {

@@ -140,20 +140,21 @@ FrameGeometry StairGeometryStage::frameGeometry(const std_msgs::Header& camera_h
       geometry.target_from_camera = tf2::transformToEigen(t);
       geometry.gravity = -Eigen::Vector3d::UnitZ();
       geometry.source = GravitySource::kTf;
-      // A gravity frame tf has never heard of (a robot without odometry) costs no wait.
-      if (!params_.gravity_frame.empty() && params_.gravity_frame != params_.target_frame &&
-          !tf_->_frameExists(params_.gravity_frame)) {
-        problem = "gravity from " + params_.target_frame + "'s -z: tf has no frame " +
-                  params_.gravity_frame;
-      } else if (!params_.gravity_frame.empty() && params_.gravity_frame != params_.target_frame) {
-        try {
-          const geometry_msgs::TransformStamped g =
-              lookupWithin(*tf_, params_.target_frame, params_.gravity_frame, camera_header.stamp,
-                           params_.tf_timeout);
-          geometry.gravity = -(tf2::transformToEigen(g).linear() * Eigen::Vector3d::UnitZ());
-        } catch (const tf2::TransformException& error) {
-          problem = "gravity from " + params_.target_frame + "'s -z: no tf " +
-                    params_.target_frame + " <- " + params_.gravity_frame + ": " + error.what();
+      const std::string& gravity_frame = params_.gravity_frame;
+      if (!gravity_frame.empty() && gravity_frame != params_.target_frame) {
+        const std::string fallback = "gravity from " + params_.target_frame + "'s -z: ";
+        // A gravity frame tf has never heard of (a robot without odometry) costs no wait.
+        if (!tf_->_frameExists(gravity_frame)) {
+          problem = fallback + "tf has no frame " + gravity_frame;
+        } else {
+          try {
+            const geometry_msgs::TransformStamped g = lookupWithin(
+                *tf_, params_.target_frame, gravity_frame, camera_header.stamp, params_.tf_timeout);
+            geometry.gravity = -(tf2::transformToEigen(g).linear() * Eigen::Vector3d::UnitZ());
+          } catch (const tf2::TransformException& error) {
+            problem = fallback + "no tf " + params_.target_frame + " <- " + gravity_frame + ": " +
+                      error.what();
+          }
         }
       }
     } catch (const tf2::TransformException& error) {

@@ -245,6 +245,14 @@ struct CloudPrecision {
     count(clouds.riser_pixels, kRiser, 0);
     count(clouds.tread_pixels, kTread, 1);
   }
+  CloudPrecision& operator+=(const CloudPrecision& other) {
+    for (int slot = 0; slot < 2; ++slot) {
+      on_truth[slot] += other.on_truth[slot];
+      on_background[slot] += other.on_background[slot];
+      total[slot] += other.total[slot];
+    }
+    return *this;
+  }
   double percent(int slot) const {
     return total[slot] > 0 ? 100.0 * static_cast<double>(on_truth[slot]) / total[slot] : NAN;
   }
@@ -523,22 +531,9 @@ int run(const Options& options) {
       mask_precision.add(detection.clouds, frame.class_mask);
       filtered_clouds = detection.clouds;
       surface_filter.apply(estimate, frame.world_from_camera, filtered_clouds);
-      if (options.only >= 0) {
-        // Filtered points: tread blue, riser red; on a pixel of another class white / green.
-        cv::Mat view(frame.bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-        for (const cv::Point& p : filtered_clouds.tread_pixels) {
-          const bool right = frame.class_mask.at<std::uint8_t>(p) == kTread;
-          view.at<cv::Vec3b>(p) = right ? cv::Vec3b(255, 0, 0) : cv::Vec3b(255, 255, 255);
-        }
-        for (const cv::Point& p : filtered_clouds.riser_pixels) {
-          const bool right = frame.class_mask.at<std::uint8_t>(p) == kRiser;
-          view.at<cv::Vec3b>(p) = right ? cv::Vec3b(0, 0, 255) : cv::Vec3b(0, 255, 0);
-        }
-        cv::imwrite("/tmp/stair_eval_filtered.png", view);
-      }
       CloudPrecision frame_precision;
       frame_precision.add(filtered_clouds, frame.class_mask);
-      filtered_precision.add(filtered_clouds, frame.class_mask);
+      filtered_precision += frame_precision;
       net.seed = seed;
       net_results.push_back(net);
       if (options.only >= 0) {
@@ -556,6 +551,17 @@ int run(const Options& options) {
         cv::Mat depth_view;
         frame.depth_mm.convertTo(depth_view, CV_8U, 255.0 / 4000.0);
         cv::imwrite("/tmp/stair_eval_depth.png", depth_view);
+        // Filtered points: tread blue, riser red; on a pixel of another class white / green.
+        cv::Mat filtered_view(frame.bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+        for (const cv::Point& p : filtered_clouds.tread_pixels) {
+          const bool right = frame.class_mask.at<std::uint8_t>(p) == kTread;
+          filtered_view.at<cv::Vec3b>(p) = right ? cv::Vec3b(255, 0, 0) : cv::Vec3b(255, 255, 255);
+        }
+        for (const cv::Point& p : filtered_clouds.riser_pixels) {
+          const bool right = frame.class_mask.at<std::uint8_t>(p) == kRiser;
+          filtered_view.at<cv::Vec3b>(p) = right ? cv::Vec3b(0, 0, 255) : cv::Vec3b(0, 255, 0);
+        }
+        cv::imwrite("/tmp/stair_eval_filtered.png", filtered_view);
         dumpScene(frame, truth, estimate, estimator);
       }
       if (options.verbose) {
