@@ -27,6 +27,9 @@ struct Scenario {
   // A vertical patch facing sideways (a side wall) labelled riser: the plane y = wall_y, x and z
   // ranges; none when wall_x0 >= wall_x1.
   double wall_y = 0.0, wall_x0 = 0.0, wall_x1 = 0.0, wall_z0 = 0.0, wall_z1 = 0.0;
+  // The front face of a box standing on the floor (background): the plane x = box_x, y within
+  // [box_y0, box_y1], up to the height box_z1; none when box_y0 >= box_y1.
+  double box_x = 0.0, box_y0 = 0.0, box_y1 = 0.0, box_z1 = 0.0;
   // Give the estimator the depth image (StairObservation::depth).
   bool with_depth_image = false;
 };
@@ -56,13 +59,16 @@ void paintRectangle(const Scenario& s, const PinholeIntrinsics& k, int axis, dou
   }
 }
 
-// The scenario's stray tread patch and sideways wall, when it has them.
+// The scenario's stray tread patch, sideways wall and box, when it has them.
 void paintStrays(const Scenario& s, const PinholeIntrinsics& k, test::RenderedStair& out) {
   if (s.stray_x0 < s.stray_x1) {
     paintRectangle(s, k, 2, s.stray_z, s.stray_x0, s.stray_x1, s.stray_y0, s.stray_y1, kTread, out);
   }
   if (s.wall_x0 < s.wall_x1) {
     paintRectangle(s, k, 1, s.wall_y, s.wall_x0, s.wall_x1, s.wall_z0, s.wall_z1, kRiser, out);
+  }
+  if (s.box_y0 < s.box_y1) {
+    paintRectangle(s, k, 0, s.box_x, s.box_y0, s.box_y1, -s.stair.rise, s.box_z1, kBackground, out);
   }
 }
 
@@ -451,6 +457,54 @@ TEST(StairModel, ASidewaysRiserIsNoRiserOfTheFlight) {
       EXPECT_GT(surface.position, -0.05);
     }
   }
+}
+
+// The network's tread mask spills past a nosing at one end of the step (over an open side of
+// the flight, where it meets a wall): in the depth image a narrow tongue of the tread's plane
+// reaching 20 cm over the step below. The nosing runs across the whole width; the tongue must
+// not move it (before, the front edge was the tongue's and the flight ended there).
+TEST(StairModel, AMaskSpillingPastANosingAtOneEndDoesNotMoveIt) {
+  Scenario s = descendingFromLanding();
+  const int step = 3;
+  s.stray_x0 = s.stair.nosingX(step) - 0.2;
+  s.stray_x1 = s.stair.nosingX(step);
+  s.stray_y0 = 0.5 * s.stair.width - 0.08;
+  s.stray_y1 = 0.5 * s.stair.width;
+  s.stray_z = s.stair.treadHeight(step);
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, s.stair.steps);
+  EXPECT_NEAR(r.estimate.mean_run, s.stair.run, 0.005);
+  for (const StairStepEstimate& estimated : r.estimate.steps) {
+    const Eigen::Vector3d nosing = 0.5 * (estimated.nosing_start + estimated.nosing_end);
+    if (std::abs(nosing.z() - s.stair.treadHeight(step)) < 0.02) {
+      EXPECT_NEAR(nosing.x(), s.stair.nosingX(step), 0.01);
+    }
+  }
+}
+
+// A box in front of the first riser hides its foot over most of the width: the box's top is an
+// edge of the riser's mask, not the riser's bottom, which the strips beside the box still show.
+TEST(StairModel, ABoxHidingMostOfARisersFootDoesNotRaiseIt) {
+  Scenario s = ascendingFront(1.5, 0.8);
+  // The box's front face, 5 cm before the riser and 12 cm tall, across 70 % of the width: from
+  // the camera it hides the riser's lower 10 cm.
+  s.box_x = -0.05;
+  s.box_y0 = -0.35;
+  s.box_y1 = 0.35;
+  s.box_z1 = -s.stair.rise + 0.12;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, s.stair.steps);
+  EXPECT_NEAR(r.estimate.mean_rise, s.stair.rise, 0.003);
+  int first_risers = 0;
+  for (const SurfaceSummary& surface : r.surfaces) {
+    if (surface.surface == kRiser && std::abs(surface.position) < 0.03) {
+      ++first_risers;
+      EXPECT_NEAR(surface.low, -s.stair.rise, 0.01);
+    }
+  }
+  EXPECT_EQ(first_risers, 1);
 }
 
 }  // namespace
