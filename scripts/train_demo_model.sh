@@ -4,8 +4,10 @@
 #
 #   scripts/train_demo_model.sh            # fresh run (resumes automatically if runs/demo exists)
 #   EPOCHS=30 scripts/train_demo_model.sh  # more epochs
+#   TRAIN_SEED=4 EPOCHS=20 scripts/train_demo_model.sh  # go on with fresh frames (less overfitting)
 #
-# Seeds: train 1, validation 2, held-out test 3; torch seed 0.
+# Seeds: train 1 (TRAIN_SEED; its set goes to build/demo_model_data/train_seedS for S != 1),
+# validation 2, held-out test 3; torch seed 0.
 set -euo pipefail
 export PATH=/usr/bin:/bin:$PATH
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,6 +17,9 @@ SYNTH=${SYNTH:-$(ls build/ws/devel/lib/stairnet_ros/stairnet_synth 2>/dev/null |
 DATA=${DATA:-build/demo_model_data}
 RUN=${RUN:-runs/demo}
 TRAIN_COUNT=${TRAIN_COUNT:-2000}
+TRAIN_SEED=${TRAIN_SEED:-1}
+TRAIN_SET=train
+[ "$TRAIN_SEED" = 1 ] || TRAIN_SET=train_seed$TRAIN_SEED
 VAL_COUNT=${VAL_COUNT:-200}
 TEST_COUNT=${TEST_COUNT:-300}
 EPOCHS=${EPOCHS:-12}
@@ -36,7 +41,7 @@ make_set() {  # name count seed
     touch "$DATA/$1/.complete"
   fi
 }
-make_set train "$TRAIN_COUNT" 1
+make_set "$TRAIN_SET" "$TRAIN_COUNT" "$TRAIN_SEED"
 make_set val "$VAL_COUNT" 2
 make_set test "$TEST_COUNT" 3
 
@@ -44,8 +49,8 @@ resume=()
 if [ -f "$RUN/last.pt" ]; then
   resume=(--resume "$RUN/last.pt")
 fi
-python3 -m training.train --data "$DATA/train" --val "$DATA/val" --width 0.25 --input-size 256 \
+python3 -m training.train --data "$DATA/$TRAIN_SET" --val "$DATA/val" --width 0.25 --input-size 256 \
   --epochs "$EPOCHS" --lr "$LR" --lr-step "$LR_STEP" --device cpu --threads "$THREADS" --seed 0 --out "$RUN" "${resume[@]}"
 python3 -m training.export --checkpoint "$RUN/best.pt" --out "$MODEL_OUT" \
-  --training-data "stairnet_synth dataset --count $TRAIN_COUNT --seed 1 (generated stairs)"
+  --training-data "${TRAINING_DATA:-stairnet_synth dataset --count $TRAIN_COUNT --seed $TRAIN_SEED (generated stairs)}"
 python3 -m training.evaluate --model "$MODEL_OUT" --data "$DATA/test" --json "${MODEL_OUT%.onnx}.metrics.json"
