@@ -30,6 +30,10 @@ struct Scenario {
   // The front face of a box standing on the floor (background): the plane x = box_x, y within
   // [box_y0, box_y1], up to the height box_z1; none when box_y0 >= box_y1.
   double box_x = 0.0, box_y0 = 0.0, box_y1 = 0.0, box_z1 = 0.0;
+  // Mask only: the riser below step spill_step's nosing labelled tread from spill_depth below
+  // the nosing up, over y within [spill_y0, spill_y1] (none when spill_y0 >= spill_y1).
+  int spill_step = 0;
+  double spill_depth = 0.0, spill_y0 = 0.0, spill_y1 = 0.0;
   // Give the estimator the depth image (StairObservation::depth).
   bool with_depth_image = false;
 };
@@ -72,6 +76,27 @@ void paintStrays(const Scenario& s, const PinholeIntrinsics& k, test::RenderedSt
   }
 }
 
+// The scenario's mask spill over a riser's top (the depth stays the riser's).
+void paintSpill(const Scenario& s, const PinholeIntrinsics& k, test::RenderedStair& out) {
+  if (!(s.spill_y0 < s.spill_y1)) return;
+  const Eigen::Vector3d origin = s.stair_from_camera.translation();
+  const double x = s.stair.nosingX(s.spill_step);
+  const double z = s.stair.treadHeight(s.spill_step);
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const float depth = out.depth.at<float>(v, u);
+      if (!std::isfinite(depth)) continue;
+      const Eigen::Vector3d p =
+          origin + depth * (s.stair_from_camera.linear() *
+                            Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0));
+      if (std::abs(p.x() - x) < 1e-3 && p.z() > z - s.spill_depth && p.y() >= s.spill_y0 &&
+          p.y() <= s.spill_y1) {
+        out.class_mask.at<std::uint8_t>(v, u) = kTread;
+      }
+    }
+  }
+}
+
 // Target frame = the stair frame itself (z up), so the expected values are the stair's own.
 struct Result {
   StairEstimate estimate;
@@ -84,6 +109,7 @@ Result run(const Scenario& s, StairModelParams params = {}) {
   test::RenderedStair rendered;
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
   paintStrays(s, k, rendered);
+  paintSpill(s, k, rendered);
   if (s.noise_k > 0.0 || s.outliers > 0.0)
     test::addDepthNoise(rendered.depth, s.noise_k, s.outliers, 7);
   Result result;
@@ -293,6 +319,7 @@ TEST(StairModel, UpFromTheTreadsWithoutGravity) {
   test::RenderedStair rendered;
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
   paintStrays(s, k, rendered);
+  paintSpill(s, k, rendered);
   test::addDepthNoise(rendered.depth, 1.0, 0.0, 3);
   SurfaceClouds clouds;
   test::buildTestClouds(rendered, k, 1, clouds);
@@ -481,6 +508,30 @@ TEST(StairModel, AMaskSpillingPastANosingAtOneEndDoesNotMoveIt) {
       EXPECT_NEAR(nosing.x(), s.stair.nosingX(step), 0.01);
     }
   }
+}
+
+// The same spill over 40 % of the width, onto the top 10 cm of the riser below the nosing: too
+// wide to be told from the surface by its share, but the depth there is the riser's, far off the
+// tread's plane along the rays.
+TEST(StairModel, AWideMaskSpillWhoseDepthIsOffThePlaneDoesNotMoveTheNosing) {
+  Scenario s = ascendingFront(1.8, 1.6);
+  const int step = 2;
+  s.spill_step = step;
+  s.spill_depth = 0.10;
+  s.spill_y0 = -0.5 * s.stair.width;
+  s.spill_y1 = -0.1 * s.stair.width;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, s.stair.steps);
+  int fronts = 0;
+  for (const SurfaceSummary& surface : r.surfaces) {
+    if (surface.surface == kTread &&
+        std::abs(surface.position - s.stair.treadHeight(step)) < 0.02) {
+      ++fronts;
+      EXPECT_NEAR(surface.low, s.stair.nosingX(step), 0.01);
+    }
+  }
+  EXPECT_EQ(fronts, 1);
 }
 
 // A box in front of the first riser hides its foot over most of the width: the box's top is an
