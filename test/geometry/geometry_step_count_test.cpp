@@ -1,5 +1,5 @@
 // Step counts on generated D435i-like frames (ground-truth masks, the generator's noisy and
-// speckled depth): the estimator counts the steps whose nosing is in view, as the accuracy
+// speckled depth): the estimator counts the visible steps (synth::visibleSteps), as the accuracy
 // evaluation (stairnet_stair_eval) does. Each scene is one that an earlier version miscounted.
 
 #include <cmath>
@@ -12,6 +12,7 @@
 #include "stairnet/surface_cloud.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/seeded_random.hpp"
+#include "stairnet/synth/visible_steps.hpp"
 
 namespace stairnet {
 namespace {
@@ -21,33 +22,6 @@ struct Counted {
   StairEstimate estimate;
   double true_rise = 0.0;
 };
-
-// Ground truth as the evaluator defines it: a step is visible when a piece of its nosing line
-// is in the image and its surfaces cover min_pixels pixels with depth.
-int visibleSteps(const synth::SyntheticFrame& frame, int min_pixels) {
-  const int steps = frame.geometry.shape.step_count;
-  std::vector<int> pixels(static_cast<std::size_t>(steps) + 1, 0);
-  for (int v = 0; v < frame.step_mask.rows; ++v) {
-    for (int u = 0; u < frame.step_mask.cols; ++u) {
-      const int step = frame.step_mask.at<std::uint8_t>(v, u);
-      if (step > 0 && step <= steps && frame.depth_mm.at<std::uint16_t>(v, u) > 0) {
-        ++pixels[static_cast<std::size_t>(step)];
-      }
-    }
-  }
-  std::vector<bool> nosing(static_cast<std::size_t>(steps) + 1, false);
-  for (const synth::GroundTruthLine& line : frame.lines) {
-    if (line.line.type == LineType::kConvex && line.step >= 1 && line.step <= steps) {
-      nosing[static_cast<std::size_t>(line.step)] = true;
-    }
-  }
-  int visible = 0;
-  for (int k = 1; k <= steps; ++k) {
-    visible +=
-        nosing[static_cast<std::size_t>(k)] && pixels[static_cast<std::size_t>(k)] >= min_pixels;
-  }
-  return visible;
-}
 
 // Scene `index` of the evaluator's default scene set (--seed 1).
 Counted countScene(int index) {
@@ -67,7 +41,8 @@ Counted countScene(int index) {
   StairModelEstimator estimator;
   Counted counted;
   estimator.estimate(observation, counted.estimate);
-  counted.visible = visibleSteps(frame, estimator.params().min_surface_pixels);
+  counted.visible =
+      static_cast<int>(synth::visibleSteps(frame, estimator.params().min_surface_pixels).size());
   counted.true_rise = frame.geometry.shape.rise;
   return counted;
 }

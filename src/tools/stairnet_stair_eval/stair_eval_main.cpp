@@ -26,6 +26,7 @@
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/scene_parameters.hpp"
 #include "stairnet/synth/seeded_random.hpp"
+#include "stairnet/synth/visible_steps.hpp"
 
 namespace stairnet {
 namespace {
@@ -129,26 +130,11 @@ int matchStep(const synth::SyntheticFrame& frame, const Truth& truth, const Stai
   return best;
 }
 
-// A step counts as visible when a piece of its nosing line is in the image and its surfaces
-// cover enough pixels with valid depth (what the geometry needs to place a step).
+// Visible steps: synth::visibleSteps.
 Truth groundTruth(const synth::SyntheticFrame& frame, int min_pixels) {
   Truth truth;
   truth.stair_from_world = frame.geometry.world_from_stair.inverse();
   const int steps = frame.geometry.shape.step_count;
-  std::vector<int> pixels(static_cast<std::size_t>(steps) + 1, 0);
-  for (int v = 0; v < frame.step_mask.rows; ++v) {
-    const auto* step = frame.step_mask.ptr<std::uint8_t>(v);
-    const auto* depth = frame.depth_mm.ptr<std::uint16_t>(v);
-    for (int u = 0; u < frame.step_mask.cols; ++u) {
-      if (step[u] > 0 && step[u] <= steps && depth[u] > 0) ++pixels[step[u]];
-    }
-  }
-  std::vector<bool> nosing_seen(static_cast<std::size_t>(steps) + 1, false);
-  for (const synth::GroundTruthLine& line : frame.lines) {
-    if (line.line.type == LineType::kConvex && line.step >= 1 && line.step <= steps) {
-      nosing_seen[static_cast<std::size_t>(line.step)] = true;
-    }
-  }
   const synth::StairLayout layout(frame.geometry.shape);
   const Eigen::Vector3d camera = frame.world_from_camera.translation();
   truth.nosing_distance.assign(static_cast<std::size_t>(steps) + 1, NAN);
@@ -161,15 +147,10 @@ Truth groundTruth(const synth::SyntheticFrame& frame, int min_pixels) {
         Eigen::Vector3d(layout.nosingX(k), layout.halfWidth(), layout.treadHeight(k));
     truth.nosing_distance[static_cast<std::size_t>(k)] = segmentDistance(camera, a, b);
   }
-  for (int k = 1; k <= steps; ++k) {
-    if (nosing_seen[static_cast<std::size_t>(k)] &&
-        pixels[static_cast<std::size_t>(k)] >= min_pixels) {
-      ++truth.visible_steps;
-      truth.visible.push_back(k);
-      if (truth.nosing_distance[static_cast<std::size_t>(k)] <= eval::kNearRange) {
-        ++truth.near_steps;
-      }
-    }
+  truth.visible = synth::visibleSteps(frame, min_pixels);
+  truth.visible_steps = static_cast<int>(truth.visible.size());
+  for (int k : truth.visible) {
+    if (truth.nosing_distance[static_cast<std::size_t>(k)] <= eval::kNearRange) ++truth.near_steps;
   }
   return truth;
 }
