@@ -38,6 +38,10 @@ constexpr double kFrontProbe = 0.06;
 constexpr double kFrontPlaneDistance = 0.015;
 constexpr double kFrontPlaneDistancePerM2 = 0.006;
 constexpr double kFrontContinuesShare = 0.7;
+// The probe reaches at least this many times the plane tolerance in front; a sample without
+// depth reads the nearest valid pixel up to this many columns either side.
+constexpr double kFrontProbePerTolerance = 2.5;
+constexpr int kFrontProbeColumns = 2;
 // A reprojected point lies on its surface's plane when its depth is this close (metres, and per
 // square metre of depth) to the plane's along its ray.
 constexpr double kOnPlaneDistance = 0.015;
@@ -842,19 +846,33 @@ struct StairModelEstimator::Impl {
     int valid = 0, on_plane = 0;
     for (int s = 0; s < kFrontSamples; ++s) {
       const double y = y_low + (s + 0.5) / kFrontSamples * (y_high - y_low);
+      // The probe must lie farther in front than the depth noise reaches: at a real nosing its
+      // ray meets the riser below about that much behind the plane's extension.
+      const Eigen::Vector3d edge =
+          camera_from_target * axes.fromFrame(tread.low_edge.value, y, tread.position);
+      const double probe =
+          std::max(kFrontProbe, kFrontProbePerTolerance * planeTolerance(edge.z()));
       const Eigen::Vector3d p =
-          camera_from_target *
-          axes.fromFrame(tread.low_edge.value - kFrontProbe, y, tread.position);
+          camera_from_target * axes.fromFrame(tread.low_edge.value - probe, y, tread.position);
       if (!(p.z() > 0.0)) continue;
       const int u = static_cast<int>(std::lround(k.fx * p.x() / p.z() + k.cx));
       const int v = static_cast<int>(std::lround(k.fy * p.y() / p.z() + k.cy));
-      const double measured = depthMetres(*depth, u, v);
+      // Dark or shiny surfaces leave only speckles of valid depth: the nearest reading within a
+      // few columns.
+      double measured = kNotEstimated;
+      for (int du = 0; du <= 2 * kFrontProbeColumns && std::isnan(measured); ++du) {
+        const int offset = (du % 2 == 0 ? 1 : -1) * ((du + 1) / 2);  // 0, -1, 1, -2, 2, ...
+        measured = depthMetres(*depth, u + offset, v);
+      }
       if (std::isnan(measured)) continue;
       ++valid;
-      const double tolerance = kFrontPlaneDistance + kFrontPlaneDistancePerM2 * p.z() * p.z();
-      on_plane += std::abs(measured - p.z()) <= tolerance;
+      on_plane += std::abs(measured - p.z()) <= planeTolerance(p.z());
     }
     return valid >= kFrontSamples / 2 && on_plane >= kFrontContinuesShare * valid;
+  }
+
+  static double planeTolerance(double depth) {
+    return kFrontPlaneDistance + kFrontPlaneDistancePerM2 * depth * depth;
   }
 
   // A surface's lateral (stair-frame y) extent: its edges, or its centre where one is unknown.

@@ -34,6 +34,8 @@ struct Scenario {
   // the nosing up, over y within [spill_y0, spill_y1] (none when spill_y0 >= spill_y1).
   int spill_step = 0;
   double spill_depth = 0.0, spill_y0 = 0.0, spill_y1 = 0.0;
+  // Mask only: the risers labelled background (a network that misses them).
+  bool risers_unlabelled = false;
   // Give the estimator the depth image (StairObservation::depth).
   bool with_depth_image = false;
 };
@@ -110,6 +112,7 @@ Result run(const Scenario& s, StairModelParams params = {}) {
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
   paintStrays(s, k, rendered);
   paintSpill(s, k, rendered);
+  if (s.risers_unlabelled) rendered.class_mask.setTo(kBackground, rendered.class_mask == kRiser);
   if (s.noise_k > 0.0 || s.outliers > 0.0)
     test::addDepthNoise(rendered.depth, s.noise_k, s.outliers, 7);
   Result result;
@@ -320,6 +323,7 @@ TEST(StairModel, UpFromTheTreadsWithoutGravity) {
   test::renderTestStair(s.stair, s.stair_from_camera, k, rendered);
   paintStrays(s, k, rendered);
   paintSpill(s, k, rendered);
+  if (s.risers_unlabelled) rendered.class_mask.setTo(kBackground, rendered.class_mask == kRiser);
   test::addDepthNoise(rendered.depth, 1.0, 0.0, 3);
   SurfaceClouds clouds;
   test::buildTestClouds(rendered, k, 1, clouds);
@@ -450,6 +454,19 @@ TEST(StairModel, AFloorPatchLabelledTreadIsNoStepWhereTheDepthShowsTheFloorGoing
   ASSERT_TRUE(r.estimate.detected);
   EXPECT_EQ(r.estimate.step_count, stair.steps);
   EXPECT_NEAR(r.estimate.stair_pose.translation().x(), 0.0, 0.02);
+}
+
+// The floor test must not take a real nosing for floor at a distance: its probe in front of the
+// edge reaches beyond what depth noise allows (at 3 m the tolerance is 7 cm; a 6 cm probe's ray
+// meets the riser below about 6 cm behind the tread's plane, within it). Treads seen without
+// their risers, from 3 m.
+TEST(StairModel, TheFloorTestDoesNotTakeDistantNosingsForFloor) {
+  Scenario s = ascendingFront(3.0, 1.0);
+  s.risers_unlabelled = true;
+  s.with_depth_image = true;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, s.stair.steps);
 }
 
 // Without the depth image, the floor patch before the flight links with one rise, but its
