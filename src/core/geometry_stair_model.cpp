@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
 #include "stairnet/depth_pixel.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
+#include "stairnet/geometry/strip_edges.hpp"
 #include "stairnet/stopwatch.hpp"
 
 namespace stairnet {
@@ -306,140 +306,27 @@ struct StairModelEstimator::Impl {
     return near > 0 && border * share_divisor > near;
   }
 
-  // A tread's front and back (a riser's bottom and top) run across its whole width, so they are
-  // also measured in lateral strips (kStripWidth): a mask spilling past an edge at one end (over
-  // an open stair side, onto a wall) moves a few strips' edges, not the surface's.
-  static constexpr double kStripWidth = 0.05;
-  static constexpr int kMinStripPoints = 12;
-  static constexpr int kMinStrips = 3;
-  // A strip's edge sticks out when it lies this far (metres, or 3 sigma of the edge) past the
-  // median of the strips' edges. Sticking-out strips are spill when they are at most
-  // kMaxSpillShare of the strips, or when the depth of most of their points near the edge is
-  // off the plane; otherwise they are the surface (the rest may be hidden behind an object).
-  static constexpr double kStripOutlier = 0.03;
-  static constexpr double kMaxSpillShare = 0.15;
-
-  // The along-axis edges (values from the whole surface, with their deviations) again from the
-  // strips, and whether they are the image border; false when the surface is too narrow or
-  // sparse for kMinStrips strips. Input: along_, lateral_, on_border_, on_plane_.
-  bool stripEdges(const Edge& right, const Edge& left, Edge& lower, Edge& upper) {
-    if (!right.valid || !left.valid || !lower.valid || !upper.valid) return false;
-    const double span = left.value - right.value;
-    const int count = static_cast<int>(self.along_.size());
-    const int strips = std::min(static_cast<int>(span / kStripWidth), count / kMinStripPoints);
-    if (strips < kMinStrips) return false;
-    // Counting sort of the points into strips.
-    auto& offsets = self.strip_offsets_;
-    offsets.assign(static_cast<std::size_t>(strips) + 1, 0);
-    const auto scale = static_cast<float>(strips / span);
-    const auto first = static_cast<float>(right.value);
-    const auto strip_of = [&](float y) {
-      return static_cast<std::size_t>(
-          std::clamp(static_cast<int>((y - first) * scale), 0, strips - 1));
-    };
-    for (float y : self.lateral_) ++offsets[strip_of(y) + 1];
-    for (std::size_t k = 1; k < offsets.size(); ++k) offsets[k] += offsets[k - 1];
-    self.strip_points_.resize(self.along_.size());
-    self.strip_cursor_.assign(offsets.begin(), offsets.end() - 1);
-    for (std::size_t i = 0; i < self.along_.size(); ++i) {
-      const auto slot = self.strip_cursor_[strip_of(self.lateral_[i])]++;
-      self.strip_points_[static_cast<std::size_t>(slot)] = {self.along_[i], self.on_border_[i] != 0,
-                                                            self.on_plane_[i] != 0};
+  // The front and back (bottom and top) edges again from lateral strips (StripEdgeEstimator);
+  // false when the surface is too narrow or sparse for that.
+  bool refineAlongEdges(Surface& s) {
+    if (!s.low_edge.valid || !s.high_edge.valid || !s.right_edge.valid || !s.left_edge.valid) {
+      return false;
     }
-    // Each strip's own edges: its second-lowest and second-highest values (one stray point
-    // aside; only compared with the other strips' and the reach). An edge is the image border
-    // when more than a quarter of the strip's points near it touch the border.
-    auto& sides = self.strip_sides_;
-    sides.assign(2 * static_cast<std::size_t>(strips), StripSide());
-    int measured = 0, border_low = 0, border_high = 0;
-    const auto reach_low = static_cast<float>(std::max(0.01, 3.0 * lower.stddev));
-    const auto reach_high = static_cast<float>(std::max(0.01, 3.0 * upper.stddev));
-    for (int k = 0; k < strips; ++k) {
-      const StripPoint* begin = self.strip_points_.data() + offsets[static_cast<std::size_t>(k)];
-      const StripPoint* end = self.strip_points_.data() + offsets[static_cast<std::size_t>(k) + 1];
-      if (end - begin < kMinStripPoints) continue;
-      float low1 = std::numeric_limits<float>::infinity(), low2 = low1;
-      float high1 = -low1, high2 = -low1;
-      for (const StripPoint* p = begin; p != end; ++p) {
-        if (p->along < low2) {
-          low2 = std::max(low1, p->along);
-          low1 = std::min(low1, p->along);
-        }
-        if (p->along > high2) {
-          high2 = std::min(high1, p->along);
-          high1 = std::max(high1, p->along);
-        }
-      }
-      ++measured;
-      int near[2] = {0, 0}, border[2] = {0, 0}, on_plane[2] = {0, 0};
-      for (const StripPoint* p = begin; p != end; ++p) {
-        const bool near_low = p->along <= low2 + reach_low;
-        const bool near_high = p->along >= high2 - reach_high;
-        near[0] += near_low;
-        border[0] += near_low && p->on_border;
-        on_plane[0] += near_low && p->on_plane;
-        near[1] += near_high;
-        border[1] += near_high && p->on_border;
-        on_plane[1] += near_high && p->on_plane;
-      }
-      for (int side = 0; side < 2; ++side) {
-        StripSide& out = sides[2 * static_cast<std::size_t>(k) + side];
-        if (border[side] * 4 > near[side]) {
-          out.at_border = true;
-          ++(side == 0 ? border_low : border_high);
-          continue;
-        }
-        out.edge = side == 0 ? low2 : high2;
-        out.supported = 2 * on_plane[side] >= near[side];
-      }
+    StripPointsView view;
+    view.along = &self.along_;
+    view.lateral = &self.lateral_;
+    view.on_border = &self.on_border_;
+    view.on_plane = &self.on_plane_;
+    AxisEdge lower{s.low_edge.value, s.low_edge.stddev, false};
+    AxisEdge upper{s.high_edge.value, s.high_edge.stddev, false};
+    if (!self.strip_edges_.refine(view, s.right_edge.value, s.left_edge.value, lower, upper)) {
+      return false;
     }
-    if (measured < kMinStrips) return false;
-    combineStrips(0, measured, border_low, lower);
-    combineStrips(1, measured, border_high, upper);
+    s.low_edge.value = lower.value;
+    s.low_edge.at_border = lower.at_border;
+    s.high_edge.value = upper.value;
+    s.high_edge.at_border = upper.at_border;
     return true;
-  }
-
-  // One side's edge from its strips: the image border when most strips' edges are (the whole
-  // surface's extreme is kept then). Otherwise, when some strips are spill or the border, it is
-  // measured again on the points of the other strips together (many points per quantile band,
-  // where one strip at a grazing view holds only a row or two of pixels near its edge).
-  void combineStrips(int side, int measured, int at_border, Edge& edge) {
-    edge.at_border = 2 * at_border > measured;
-    if (edge.at_border) return;
-    const auto& sides = self.strip_sides_;
-    const std::size_t strips = sides.size() / 2;
-    std::vector<double>& edges = self.strip_edges_;
-    edges.clear();
-    for (std::size_t k = 0; k < strips; ++k) {
-      const double e = sides[2 * k + side].edge;
-      if (!std::isnan(e)) edges.push_back(e);
-    }
-    const double typical = median(edges);
-    const double limit = std::max(kStripOutlier, 3.0 * edge.stddev);
-    const auto sticks_out = [&](double e) {
-      return (side == 0 ? typical - e : e - typical) > limit;
-    };
-    int outward = 0;
-    for (double e : edges) outward += sticks_out(e);
-    const bool few_outward = outward <= kMaxSpillShare * measured;
-    const auto left_out = [&](const StripSide& strip) {
-      return strip.at_border || (sticks_out(strip.edge) && (few_outward || !strip.supported));
-    };
-    bool any_left_out = false;
-    for (std::size_t k = 0; k < strips; ++k) any_left_out |= left_out(sides[2 * k + side]);
-    if (!any_left_out) return;
-    self.edge_values_.clear();
-    for (std::size_t k = 0; k < strips; ++k) {
-      const StripSide& strip = sides[2 * k + side];
-      if (left_out(strip)) continue;
-      for (int i = self.strip_offsets_[k]; i < self.strip_offsets_[k + 1]; ++i) {
-        self.edge_values_.push_back(self.strip_points_[static_cast<std::size_t>(i)].along);
-      }
-    }
-    EdgeEstimate low, high;
-    bothEdges(self.edge_values_, low, high);
-    const EdgeEstimate& kept = side == 0 ? low : high;
-    if (kept.valid) edge.value = kept.edge;
   }
 
   Surface measure(const SurfacePoints& points, const int* indices, int count,
@@ -479,7 +366,7 @@ struct StairModelEstimator::Impl {
     add_footprint(s.high_edge, true);
     add_footprint(s.right_edge, false);
     add_footprint(s.left_edge, false);
-    if (!stripEdges(s.right_edge, s.left_edge, s.low_edge, s.high_edge)) {
+    if (!refineAlongEdges(s)) {
       s.low_edge.at_border = atBorder(self.along_, s.low_edge, true);
       s.high_edge.at_border = atBorder(self.along_, s.high_edge, false);
     }

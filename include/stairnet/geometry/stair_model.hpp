@@ -8,6 +8,7 @@
 
 #include "stairnet/camera_intrinsics.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
+#include "stairnet/geometry/strip_edges.hpp"
 #include "stairnet/geometry/surface_segmentation.hpp"
 #include "stairnet/stair_line.hpp"
 #include "stairnet/surface_cloud.hpp"
@@ -136,23 +137,7 @@ class StairModelEstimator {
   std::vector<float> edge_values_;
   std::vector<std::uint8_t> on_border_;
   std::vector<std::uint8_t> on_plane_;
-  // Lateral strips of one surface (see stripEdges): their points in strip order between
-  // strip_offsets_, and per strip its two sides' edges.
-  struct StripPoint {
-    float along;
-    bool on_border;
-    bool on_plane;
-  };
-  struct StripSide {
-    double edge = kNotEstimated;  // NaN: too few points, or the image border
-    bool at_border = false;
-    bool supported = true;  // most points near the edge lie on the plane
-  };
-  std::vector<int> strip_offsets_;
-  std::vector<int> strip_cursor_;
-  std::vector<StripPoint> strip_points_;
-  std::vector<StripSide> strip_sides_;
-  std::vector<double> strip_edges_;
+  StripEdgeEstimator strip_edges_;
   std::vector<double> bin_x_;
   std::vector<double> bin_y_;
   std::vector<double> slopes_;
