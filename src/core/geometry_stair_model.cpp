@@ -235,14 +235,16 @@ struct StairModelEstimator::Impl {
 
   // Reprojects pixels onto a plane along their rays (the mask gives the extent, the plane the
   // depth, so depth noise does not blur the edges): stair-frame coordinates into along_ (x for
-  // treads, z for risers) and lateral_ (y), border flags into on_border_.
+  // treads, z for risers) and lateral_ (y), border flags into on_border_ and, with
+  // with_depth_check, whether each point's own depth lies on the plane into on_plane_.
   // Large surfaces are thinned evenly (indices are in raster order, so every row keeps its
   // share) to at most max_points: the edge bands still hold dozens of points each.
   static constexpr int kMaxEdgePoints = 4000;
   static constexpr int kMaxAxisPoints = 2000;
 
   void reproject(const SurfacePoints& points, const int* indices, int count, const Plane& plane,
-                 const Axes& axes, SurfaceClass surface, int max_points = kMaxEdgePoints) {
+                 const Axes& axes, SurfaceClass surface, int max_points = kMaxEdgePoints,
+                 bool with_depth_check = true) {
     self.along_.clear();
     self.lateral_.clear();
     self.on_border_.clear();
@@ -268,9 +270,13 @@ struct StairModelEstimator::Impl {
       self.on_border_.push_back(pixel.x < margin || pixel.y < margin ||
                                 pixel.x >= image_size.width - margin ||
                                 pixel.y >= image_size.height - margin);
-      const float range = ray.norm();
-      self.on_plane_.push_back(std::abs(t - 1.0f) * range <=
-                               kOnPlaneDistance + kOnPlaneDistancePerM2 * range * range);
+      if (with_depth_check) {
+        // |t - 1| |ray| <= tolerance(|ray|), squared (no root per point).
+        const float range2 = ray.squaredNorm();
+        const auto tolerance =
+            static_cast<float>(kOnPlaneDistance + kOnPlaneDistancePerM2 * range2);
+        self.on_plane_.push_back((t - 1.0f) * (t - 1.0f) * range2 <= tolerance * tolerance);
+      }
     }
   }
 
@@ -411,7 +417,7 @@ struct StairModelEstimator::Impl {
       std::vector<std::pair<double, double>> weighted;  // (slope, weight); a few per frame
       for (const SurfaceFragment& f : self.debug_.treads) {
         reproject(points, self.tread_segmenter_.indicesOf(f), f.count, f.fit.plane, axes, kTread,
-                  kMaxAxisPoints);
+                  kMaxAxisPoints, false);
         // (reproject thins large treads; per-bin extremes need only a few points per bin.)
         if (self.lateral_.size() < 50) continue;
         self.edge_values_.assign(self.lateral_.begin(), self.lateral_.end());
