@@ -1,5 +1,7 @@
-"""Shared test setup: repo root on sys.path, one torch thread, a tiny dataset writer."""
+"""Shared test setup: repo root on sys.path, one torch thread, a tiny dataset writer, the C++
+tools' folder."""
 
+import glob
 import os
 import sys
 
@@ -16,6 +18,23 @@ import torch  # noqa: E402
 torch.set_num_threads(1)
 
 DATA = os.path.join(REPO, "test", "data")
+
+
+def find_binary_dir(tools):
+    """The folder holding all of `tools` (C++ executables): $STAIRNET_BIN_DIR, else the catkin
+    workspace (build/ws/devel/lib/stairnet_ros), else any build/**/devel/lib/stairnet_ros or
+    core-only build folder build/*/; None when none holds them."""
+    candidates = []
+    if os.environ.get("STAIRNET_BIN_DIR"):
+        candidates.append(os.environ["STAIRNET_BIN_DIR"])
+    candidates.append(os.path.join(REPO, "build", "ws", "devel", "lib", "stairnet_ros"))
+    candidates += sorted(glob.glob(os.path.join(REPO, "build", "**", "devel", "lib",
+                                                "stairnet_ros"), recursive=True))
+    candidates += sorted(glob.glob(os.path.join(REPO, "build", "*")))
+    for folder in candidates:
+        if all(os.access(os.path.join(folder, t), os.X_OK) for t in tools):
+            return folder
+    return None
 
 
 def write_dataset(root, count=4, size=128, seed=0):

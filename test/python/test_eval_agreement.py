@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import torch
 
-from conftest import DATA, REPO
+from conftest import DATA, REPO, find_binary_dir
 
 TOOLS = ("stairnet_synth", "stairnet_eval")
 METRICS = ("precision", "recall", "iou", "pa", "mpa")
@@ -25,21 +25,7 @@ TOLERANCE_POINTS = 0.1
 DEMO_MODEL = os.path.join(REPO, "models", "stairnet_v3_demo.onnx")
 
 
-def find_binary_dir():
-    candidates = []
-    if os.environ.get("STAIRNET_BIN_DIR"):
-        candidates.append(os.environ["STAIRNET_BIN_DIR"])
-    candidates.append(os.path.join(REPO, "build", "ws", "devel", "lib", "stairnet_ros"))
-    candidates += sorted(glob.glob(os.path.join(REPO, "build", "**", "devel", "lib",
-                                                "stairnet_ros"), recursive=True))
-    candidates += sorted(glob.glob(os.path.join(REPO, "build", "*")))
-    for folder in candidates:
-        if all(os.access(os.path.join(folder, t), os.X_OK) for t in TOOLS):
-            return folder
-    return None
-
-
-BIN_DIR = find_binary_dir()
+BIN_DIR = find_binary_dir(TOOLS)
 pytestmark = pytest.mark.skipif(
     BIN_DIR is None, reason="stairnet_synth and stairnet_eval are not built (set "
     "STAIRNET_BIN_DIR or run `make build`); searched build/ws/devel/lib/stairnet_ros, "
