@@ -15,7 +15,8 @@ bool StripEdgeEstimator::refine(const StripPointsView& in, double lateral_low, d
   const double span = lateral_high - lateral_low;
   const int count = static_cast<int>(along.size());
   if (!(span > 0.0) || std::isnan(lower.value) || std::isnan(upper.value)) return false;
-  const int strips = std::min(static_cast<int>(span / kStripWidth), count / kMinStripPoints);
+  const int strips =
+      std::min({static_cast<int>(span / kStripWidth), count / kMinStripPoints, kMaxStrips});
   if (strips < kMinStrips) return false;
 
   // Counting sort of the points into strips.
@@ -26,12 +27,16 @@ bool StripEdgeEstimator::refine(const StripPointsView& in, double lateral_low, d
     return static_cast<std::size_t>(
         std::clamp(static_cast<int>((y - first) * scale), 0, strips - 1));
   };
-  for (float y : lateral) ++offsets_[strip_of(y) + 1];
+  strip_of_point_.resize(along.size());
+  for (std::size_t i = 0; i < along.size(); ++i) {
+    strip_of_point_[i] = static_cast<std::uint16_t>(strip_of(lateral[i]));
+    ++offsets_[strip_of_point_[i] + 1u];
+  }
   for (std::size_t k = 1; k < offsets_.size(); ++k) offsets_[k] += offsets_[k - 1];
   points_.resize(along.size());
   cursor_.assign(offsets_.begin(), offsets_.end() - 1);
   for (std::size_t i = 0; i < along.size(); ++i) {
-    const auto slot = static_cast<std::size_t>(cursor_[strip_of(lateral[i])]++);
+    const auto slot = static_cast<std::size_t>(cursor_[strip_of_point_[i]]++);
     points_[slot] = {along[i], (*in.on_border)[i] != 0, (*in.on_plane)[i] != 0};
   }
 
@@ -116,9 +121,7 @@ void StripEdgeEstimator::combine(int side, int measured, int at_border, AxisEdge
       values_.push_back(points_[static_cast<std::size_t>(i)].along);
     }
   }
-  EdgeEstimate low, high;
-  bothEdges(values_, low, high);
-  const EdgeEstimate& kept = side == 0 ? low : high;
+  const EdgeEstimate kept = side == 0 ? lowerEdge(values_) : upperEdge(values_);
   if (kept.valid) edge.value = kept.edge;
 }
 

@@ -44,6 +44,7 @@ class StripEdgeEstimator {
   static constexpr double kStripWidth = 0.05;
   static constexpr int kMinStripPoints = 12;
   static constexpr int kMinStrips = 3;
+  static constexpr int kMaxStrips = 1000;  // 50 m at kStripWidth
   static constexpr double kStripOutlier = 0.03;
   static constexpr double kMaxSpillShare = 0.15;
 
@@ -68,6 +69,7 @@ class StripEdgeEstimator {
 
   std::vector<int> offsets_;  // strip k's points: points_[offsets_[k], offsets_[k + 1])
   std::vector<int> cursor_;
+  std::vector<std::uint16_t> strip_of_point_;
   std::vector<StripPoint> points_;
   std::vector<StripSide> sides_;  // per strip, lower then upper
   std::vector<double> edges_;
