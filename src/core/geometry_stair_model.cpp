@@ -30,22 +30,25 @@ constexpr double kMinTreadBelowCamera = 0.03;
 // flight (degrees).
 constexpr double kMaxRiserYawDeg = 30.0;
 
+// A measured depth lies on a plane when it is this close to the plane's along its ray (metres,
+// and per square metre of range): the depth noise. Used by the floor test and by the strips'
+// depth support.
+constexpr double kPlaneDistance = 0.015;
+constexpr double kPlaneDistancePerM2 = 0.006;
+double planeTolerance(double range_squared) {
+  return kPlaneDistance + kPlaneDistancePerM2 * range_squared;
+}
+
 // The floor test of a tread seen without a riser: depth samples across its width this far
-// (metres) in front of its front edge, on its plane give or take the depth noise (metres, and
-// per square metre of depth); the plane goes on when this share of them lies on it.
+// (metres) in front of its front edge, on its plane within planeTolerance; the plane goes on
+// when this share of them lies on it.
 constexpr int kFrontSamples = 15;
 constexpr double kFrontProbe = 0.06;
-constexpr double kFrontPlaneDistance = 0.015;
-constexpr double kFrontPlaneDistancePerM2 = 0.006;
 constexpr double kFrontContinuesShare = 0.7;
 // The probe reaches at least this many times the plane tolerance in front; a sample without
 // depth reads the nearest valid pixel up to this many columns either side.
 constexpr double kFrontProbePerTolerance = 2.5;
 constexpr int kFrontProbeColumns = 2;
-// A reprojected point lies on its surface's plane when its depth is this close (metres, and per
-// square metre of depth) to the plane's along its ray.
-constexpr double kOnPlaneDistance = 0.015;
-constexpr double kOnPlaneDistancePerM2 = 0.006;
 
 // Smallest positive column step between consecutive points of one row: the cloud's stride.
 int detectStride(const SurfaceClouds& clouds) {
@@ -273,8 +276,7 @@ struct StairModelEstimator::Impl {
       if (with_depth_check) {
         // |t - 1| |ray| <= tolerance(|ray|), squared (no root per point).
         const float range2 = ray.squaredNorm();
-        const auto tolerance =
-            static_cast<float>(kOnPlaneDistance + kOnPlaneDistancePerM2 * range2);
+        const auto tolerance = static_cast<float>(planeTolerance(range2));
         self.on_plane_.push_back((t - 1.0f) * (t - 1.0f) * range2 <= tolerance * tolerance);
       }
     }
@@ -744,7 +746,7 @@ struct StairModelEstimator::Impl {
       const Eigen::Vector3d edge =
           camera_from_target * axes.fromFrame(tread.low_edge.value, y, tread.position);
       const double probe =
-          std::max(kFrontProbe, kFrontProbePerTolerance * planeTolerance(edge.z()));
+          std::max(kFrontProbe, kFrontProbePerTolerance * planeTolerance(edge.z() * edge.z()));
       const Eigen::Vector3d p =
           camera_from_target * axes.fromFrame(tread.low_edge.value - probe, y, tread.position);
       if (!(p.z() > 0.0)) continue;
@@ -759,13 +761,9 @@ struct StairModelEstimator::Impl {
       }
       if (std::isnan(measured)) continue;
       ++valid;
-      on_plane += std::abs(measured - p.z()) <= planeTolerance(p.z());
+      on_plane += std::abs(measured - p.z()) <= planeTolerance(p.z() * p.z());
     }
     return valid >= kFrontSamples / 2 && on_plane >= kFrontContinuesShare * valid;
-  }
-
-  static double planeTolerance(double depth) {
-    return kFrontPlaneDistance + kFrontPlaneDistancePerM2 * depth * depth;
   }
 
   // A surface's lateral (stair-frame y) extent: its edges, or its centre where one is unknown.

@@ -100,13 +100,11 @@ void StripEdgeEstimator::combine(int side, int measured, int at_border, AxisEdge
     const double e = sides_[2 * k + side].edge;
     if (!std::isnan(e)) edges_.push_back(e);
   }
-  const auto mid = edges_.begin() + static_cast<std::ptrdiff_t>(edges_.size() / 2);
-  std::nth_element(edges_.begin(), mid, edges_.end());
-  const double typical = *mid;
+  const double typical = quantile(edges_, 0.5);
   const double limit = std::max(kStripOutlier, 3.0 * edge.stddev);
   const auto sticks_out = [&](double e) { return (side == 0 ? typical - e : e - typical) > limit; };
   int outward = 0;
-  for (double e : edges_) outward += sticks_out(e);
+  for (float e : edges_) outward += sticks_out(e);
   const bool few_outward = outward <= kMaxSpillShare * measured;
   const auto left_out = [&](const StripSide& strip) {
     return strip.at_border || (sticks_out(strip.edge) && (few_outward || !strip.supported));

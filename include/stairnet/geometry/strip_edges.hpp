@@ -72,7 +72,7 @@ class StripEdgeEstimator {
   std::vector<std::uint16_t> strip_of_point_;
   std::vector<StripPoint> points_;
   std::vector<StripSide> sides_;  // per strip, lower then upper
-  std::vector<double> edges_;
+  std::vector<float> edges_;
   std::vector<float> values_;
 };
 

@@ -96,7 +96,6 @@ Options parse(int argc, char** argv) {
 
 // Ground truth of one frame that the errors are measured against.
 struct Truth {
-  int visible_steps = 0;
   std::vector<int> visible;  // the visible steps' numbers (1 = lowest)
   // Per step number (index 0 unused): the distance from the camera to its nosing segment.
   std::vector<double> nosing_distance;
@@ -148,7 +147,6 @@ Truth groundTruth(const synth::SyntheticFrame& frame, int min_pixels) {
     truth.nosing_distance[static_cast<std::size_t>(k)] = segmentDistance(camera, a, b);
   }
   truth.visible = synth::visibleSteps(frame, min_pixels);
-  truth.visible_steps = static_cast<int>(truth.visible.size());
   for (int k : truth.visible) {
     if (truth.nosing_distance[static_cast<std::size_t>(k)] <= eval::kNearRange) ++truth.near_steps;
   }
@@ -161,7 +159,7 @@ eval::FrameResult compare(const synth::SyntheticFrame& frame, const Truth& truth
   const synth::StairShape& shape = frame.geometry.shape;
   r.distance = frame.parameters.camera.distance;
   r.gt_ascending = frame.geometry.direction == synth::StairDirection::kAscending;
-  r.gt_visible_steps = truth.visible_steps;
+  r.gt_visible_steps = static_cast<int>(truth.visible.size());
   r.detected = estimate.detected;
   r.steps = estimate.step_count;
   // Near count: an estimated step on a true one takes that step's distance (a nosing placed a
@@ -333,7 +331,8 @@ void dumpScene(const synth::SyntheticFrame& frame, const Truth& truth, const Sta
       "%.1f yaw %.1f, visible %d\n",
       shape.step_count, shape.rise, shape.run, shape.width, shape.nosing,
       shape.side_walls ? "walls" : "open", frame.parameters.camera.height,
-      frame.parameters.camera.pitch_deg, frame.parameters.camera.yaw_deg, truth.visible_steps);
+      frame.parameters.camera.pitch_deg, frame.parameters.camera.yaw_deg,
+      static_cast<int>(truth.visible.size()));
   // Pixels with depth per true step and class (what the geometry had to work with).
   std::vector<int> tread_pixels(32, 0), riser_pixels(32, 0);
   for (int v = 0; v < frame.step_mask.rows; ++v) {
