@@ -197,6 +197,12 @@ struct StairModelEstimator::Impl {
     SegmentationParams seg;
     seg.min_points = std::max(10, params.min_surface_pixels / (stride * stride));
     seg.max_gap = surface == kTread ? params.tread_max_gap : params.riser_max_gap;
+    if (surface == kRiser) {
+      // A riser's holes are bridged only where the depth either side agrees: at a nosing the
+      // sensor drops out too, and the riser beyond lies a run farther.
+      seg.bridge_depth_step.tolerance = kPlaneDistance;
+      seg.bridge_depth_step.tolerance_per_m2 = kPlaneDistancePerM2;
+    }
     seg.min_separation = 0.5 * (surface == kTread ? params.min_rise : params.min_run);
     seg.max_tilt_rad = tilt_deg * kDegree;
     seg.min_inlier_ratio = params.min_inlier_ratio;
@@ -208,7 +214,8 @@ struct StairModelEstimator::Impl {
 
   void segmentTreads(double tilt_deg) {
     self.tread_segmenter_.segment(self.tread_points_, kTread, image_size, stride, up,
-                                  segmentationParams(kTread, tilt_deg), self.debug_.treads);
+                                  segmentationParams(kTread, tilt_deg), self.debug_.treads, nullptr,
+                                  &self.split_lines_);
   }
 
   // Without gravity the treads' mean normal is up. Two passes: the hint's tilt can merge or
@@ -783,6 +790,29 @@ struct StairModelEstimator::Impl {
     }
   }
 
+  // The convex lines in depth-image pixels, for the segmentation to split along.
+  void loadSplitLines() {
+    self.split_lines_.clear();
+    if (!params.use_split_lines || observation.lines == nullptr) return;
+    const cv::Size line_size = observation.line_image_size.area() > 0
+                                   ? observation.line_image_size
+                                   : observation.intrinsics.size();
+    const float sx = static_cast<float>(image_size.width) / line_size.width;
+    const float sy = static_cast<float>(image_size.height) / line_size.height;
+    for (const StairLine& line : *observation.lines) {
+      if (line.type != LineType::kConvex) continue;
+      // Continuous coordinates -> pixel indices (centres at integers).
+      const Eigen::Vector2f a(line.start.x * sx - 0.5f, line.start.y * sy - 0.5f);
+      const Eigen::Vector2f b(line.end.x * sx - 0.5f, line.end.y * sy - 0.5f);
+      const Eigen::Vector2f direction = b - a;
+      if (!(direction.norm() > 1e-3f) || !direction.allFinite()) continue;
+      ImageLine split;
+      split.point = a;
+      split.normal = Eigen::Vector2f(-direction.y(), direction.x()).normalized();
+      self.split_lines_.push_back(split);
+    }
+  }
+
   // Convex stair lines lie on their tread's front edge: intersect their rays with each tread's
   // plane and refine the nosing of the tread whose front edge they match.
   void refineNosingsWithLines(const Axes& axes) {
@@ -881,18 +911,20 @@ struct StairModelEstimator::Impl {
     loadPoints(clouds.riser, clouds.riser_pixels, observation.intrinsics,
                observation.target_from_camera, "riser", self.riser_points_);
 
+    loadSplitLines();
     if (!observation.gravity_aligned) estimateUpFromTreads();
     segmentTreads(params.max_tread_tilt_deg);
     // Risers above the camera touch in the image (their treads are hidden): split them along
     // the flight's axis, from the largest risers' planes.
     const SegmentationParams riser_params = segmentationParams(kRiser, params.max_riser_tilt_deg);
     self.riser_segmenter_.labelComponents(self.riser_points_, image_size, stride,
-                                          riser_params.max_gap);
+                                          riser_params.max_gap, riser_params.bridge_depth_step);
     Eigen::Vector3d riser_axis;
     const bool have_riser_axis = self.riser_segmenter_.dominantNormal(
         self.riser_points_, kRiser, up, riser_params, 3, riser_axis);
     self.riser_segmenter_.resplit(self.riser_points_, kRiser, up, riser_params,
-                                  have_riser_axis ? &riser_axis : nullptr, self.debug_.risers);
+                                  have_riser_axis ? &riser_axis : nullptr, self.debug_.risers,
+                                  &self.split_lines_);
     self.debug_.up = up;
     self.debug_.stride = stride;
     self.debug_.segment_ms = watch.lap();
@@ -1156,10 +1188,13 @@ struct StairModelEstimator::Impl {
         [](const StairStepEstimate& s) { return s.width_stddev; }, true, estimate.width,
         estimate.width_stddev);
 
-    // A single step is a stair only when its own riser shows a plausible rise.
-    const bool plausible_single = n == 1 && std::isfinite(rise[0]) &&
-                                  rise[0] >= params.min_rise - kLimitSlack &&
-                                  rise[0] <= params.max_rise + kLimitSlack;
+    // A single step is a stair only when its own riser shows a plausible rise, and it is not
+    // narrower than a stair can be (where its ends are in view): a box or a kerb-like clutter
+    // surface has a step's height too.
+    const bool plausible_single =
+        n == 1 && std::isfinite(rise[0]) && rise[0] >= params.min_rise - kLimitSlack &&
+        rise[0] <= params.max_rise + kLimitSlack &&
+        !(std::isfinite(flight[0].width) && flight[0].width < params.min_single_step_width);
     if (n < 2 && !plausible_single) {
       estimate.clear();
       estimate.gravity_aligned = observation.gravity_aligned;

@@ -22,15 +22,16 @@ void SurfaceSegmenter::segment(const SurfacePoints& points, SurfaceClass surface
                                cv::Size image_size, int stride, const Eigen::Vector3d& up,
                                const SegmentationParams& params,
                                std::vector<SurfaceFragment>& fragments,
-                               const Eigen::Vector3d* split_axis) {
+                               const Eigen::Vector3d* split_axis,
+                               const std::vector<ImageLine>* split_lines) {
   fragments.clear();
-  labelComponents(points, image_size, stride, params.max_gap);
+  labelComponents(points, image_size, stride, params.max_gap, params.bridge_depth_step);
   if (static_cast<int>(points.size()) < std::max(params.min_points, 3)) return;
-  resplit(points, surface, up, params, split_axis, fragments);
+  resplit(points, surface, up, params, split_axis, fragments, split_lines);
 }
 
 void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*image_size*/,
-                                       int stride, int max_gap) {
+                                       int stride, int max_gap, const BridgeDepthCheck& bridge) {
   order_.clear();
   component_start_.clear();
   const int n = static_cast<int>(points.size());
@@ -64,6 +65,30 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
     });
   }
 
+  // A hole is bridged only where the depth either side agrees (`bridge`): at a step's edge the
+  // sensor drops out too, and the surfaces either side lie a tread or a riser apart.
+  const bool check_depth = bridge.tolerance > 0.0;
+  const auto range_of = [&](int k) {
+    return (points.points[static_cast<std::size_t>(sorted_[static_cast<std::size_t>(k)])] -
+            points.origin)
+        .norm();
+  };
+  // Median range of sorted_[k - 1, k + 1] clipped to [begin, end).
+  const auto local_range = [&](int k, int begin, int end) {
+    float values[3];
+    int count = 0;
+    for (int j = std::max(begin, k - 1); j <= std::min(end - 1, k + 1); ++j) {
+      values[count++] = range_of(j);
+    }
+    std::sort(values, values + count);
+    return values[count / 2];
+  };
+  const auto same_depth = [&](float a, float b) {
+    const float r = 0.5f * (a + b);
+    return std::abs(a - b) <=
+           static_cast<float>(bridge.tolerance + bridge.tolerance_per_m2 * r * r);
+  };
+
   // Runs: maximal stretches of one row whose columns follow each other (in sorted_ order).
   runs_.clear();
   for (int k = 0; k < n;) {
@@ -73,6 +98,15 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
     while (end < n) {
       const int cell = cell_[static_cast<std::size_t>(sorted_[static_cast<std::size_t>(end)])];
       if ((cell >> 15) != (first >> 15) || cell - last > 1 + max_gap) break;
+      if (check_depth && cell - last > 1) {
+        int row_end = end;
+        while (row_end < n && row_end < end + 2 &&
+               (cell_[static_cast<std::size_t>(sorted_[static_cast<std::size_t>(row_end)])] >>
+                15) == (first >> 15)) {
+          ++row_end;
+        }
+        if (!same_depth(local_range(end - 1, k, end), local_range(end + 1, end, row_end))) break;
+      }
       last = cell;
       ++end;
     }
@@ -111,6 +145,28 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
         const Run& above = runs_[static_cast<std::size_t>(a)];
         if (above.last_col < run.first_col - reach) continue;
         if (above.first_col > run.last_col + reach) break;
+        const bool bridged = run.row - row > 1 || above.last_col < run.first_col - 1 ||
+                             above.first_col > run.last_col + 1;
+        if (check_depth && bridged) {
+          // Compare the two runs near the middle of their overlap.
+          const int col =
+              (std::max(above.first_col, run.first_col) + std::min(above.last_col, run.last_col)) /
+              2;
+          const auto nearest = [&](const Run& of) {
+            int lo = of.begin, hi = of.begin + of.count - 1;
+            while (lo < hi) {
+              const int mid = (lo + hi) / 2;
+              const int mid_col =
+                  cell_[static_cast<std::size_t>(sorted_[static_cast<std::size_t>(mid)])] & 0x7fff;
+              if (mid_col < col)
+                lo = mid + 1;
+              else
+                hi = mid;
+            }
+            return local_range(lo, of.begin, of.begin + of.count);
+          };
+          if (!same_depth(nearest(above), nearest(run))) continue;
+        }
         join(r, a);
       }
     }
@@ -186,8 +242,10 @@ bool SurfaceSegmenter::dominantNormal(const SurfacePoints& points, SurfaceClass 
 void SurfaceSegmenter::resplit(const SurfacePoints& points, SurfaceClass surface,
                                const Eigen::Vector3d& up, const SegmentationParams& params,
                                const Eigen::Vector3d* split_axis,
-                               std::vector<SurfaceFragment>& fragments) {
+                               std::vector<SurfaceFragment>& fragments,
+                               const std::vector<ImageLine>* split_lines) {
   fragments.clear();
+  split_lines_ = split_lines != nullptr && !split_lines->empty() ? split_lines : nullptr;
   // Splitting only reorders points inside their component, so the components stay contiguous.
   for (std::size_t label = 1; label + 1 < component_start_.size(); ++label) {
     const int begin = component_start_[label];
@@ -195,6 +253,37 @@ void SurfaceSegmenter::resplit(const SurfacePoints& points, SurfaceClass surface
     if (count < params.min_points) continue;
     splitAndFit(points, surface, up, params, split_axis, begin, count, 0, fragments);
   }
+  split_lines_ = nullptr;
+}
+
+int SurfaceSegmenter::chooseSplitLine(const SurfacePoints& points, const int* indices, int count,
+                                      const Eigen::Vector3f& axis,
+                                      const SegmentationParams& params) {
+  if (split_lines_ == nullptr) return -1;
+  const auto size = static_cast<std::size_t>(count);
+  const std::size_t step = std::max<std::size_t>(1, (size + kMaxSplitValues - 1) / kMaxSplitValues);
+  // Each side needs min_points of all the points, so of the thinned ones min_points / step.
+  const std::size_t min_side = std::max<std::size_t>(3, params.min_points / step);
+  int best = -1;
+  std::size_t best_smaller = 0;
+  for (std::size_t l = 0; l < split_lines_->size(); ++l) {
+    const ImageLine& line = (*split_lines_)[l];
+    side_coordinates_[0].clear();
+    side_coordinates_[1].clear();
+    for (std::size_t i = 0; i < size; i += step) {
+      const auto index = static_cast<std::size_t>(indices[i]);
+      side_coordinates_[line.side(points.pixels[index]) < 0.0f ? 0 : 1].push_back(
+          axis.dot(points.points[index]));
+    }
+    const std::size_t smaller = std::min(side_coordinates_[0].size(), side_coordinates_[1].size());
+    if (smaller < min_side || smaller <= best_smaller) continue;
+    const double separation =
+        std::abs(quantile(side_coordinates_[0], 0.5) - quantile(side_coordinates_[1], 0.5));
+    if (separation < params.min_separation) continue;
+    best = static_cast<int>(l);
+    best_smaller = smaller;
+  }
+  return best;
 }
 
 void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass surface,
@@ -256,6 +345,21 @@ void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass sur
                     split.bimodality() >= params.min_bimodality)) {
     split_here();
     return;
+  }
+  // No clear gap in depth: a nosing line through the fragment may still part two surfaces.
+  if (depth < params.max_depth) {
+    const int line = chooseSplitLine(points, indices, count, axis_f, params);
+    if (line >= 0) {
+      const ImageLine& cut = (*split_lines_)[static_cast<std::size_t>(line)];
+      int* middle = std::partition(indices, indices + count, [&](int index) {
+        return cut.side(points.pixels[static_cast<std::size_t>(index)]) < 0.0f;
+      });
+      const int low_count = static_cast<int>(middle - indices);
+      splitAndFit(points, surface, up, params, split_axis, begin, low_count, depth + 1, fragments);
+      splitAndFit(points, surface, up, params, split_axis, begin + low_count, count - low_count,
+                  depth + 1, fragments);
+      return;
+    }
   }
 
   SurfaceFragment fragment;

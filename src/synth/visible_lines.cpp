@@ -13,6 +13,24 @@ double GroundTruthLine::length() const {
   return std::hypot(double(line.end.x) - line.start.x, double(line.end.y) - line.start.y);
 }
 
+std::vector<StairLine> asStairLines(const std::vector<GroundTruthLine>& lines) {
+  std::vector<StairLine> result;
+  result.reserve(lines.size());
+  for (const GroundTruthLine& truth : lines) {
+    StairLine line;
+    line.type = truth.line.type;
+    line.start = truth.line.start;
+    line.end = truth.line.end;
+    line.slope = (line.end.x != line.start.x)
+                     ? (double(line.end.y) - line.start.y) / (double(line.end.x) - line.start.x)
+                     : 0.0;
+    line.intercept = line.start.y - line.slope * line.start.x;
+    line.confidence = 1.0f;
+    result.push_back(line);
+  }
+  return result;
+}
+
 namespace {
 
 // Liang-Barsky: clips the parameter range [t0, t1] of p0 + t (p1 - p0) to a rectangle.

@@ -12,6 +12,7 @@
 #include "stairnet/surface_cloud.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/seeded_random.hpp"
+#include "stairnet/synth/visible_lines.hpp"
 #include "stairnet/synth/visible_steps.hpp"
 
 namespace stairnet {
@@ -23,8 +24,9 @@ struct Counted {
   double true_rise = 0.0;
 };
 
-// Scene `index` of the evaluator's default scene set (--seed 1).
-Counted countScene(int index) {
+// Scene `index` of the evaluator's default scene set (--seed 1); with_lines: the frame's
+// ground-truth stair lines go with it (what a perfect network would give).
+Counted countScene(int index, bool with_lines = false) {
   const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
   synth::FrameGenerator generator;
   synth::SyntheticFrame frame;
@@ -34,8 +36,10 @@ Counted countScene(int index) {
   SurfaceClouds clouds;
   SurfaceCloudBuilder(cloud_params)
       .build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR, clouds);
+  const std::vector<StairLine> lines = synth::asStairLines(frame.lines);
   StairObservation observation;
   observation.clouds = &clouds;
+  observation.lines = with_lines ? &lines : nullptr;
   observation.intrinsics = intrinsics;
   observation.target_from_camera = frame.world_from_camera;
   StairModelEstimator estimator;
@@ -72,6 +76,38 @@ TEST(StepCount, SpeckledDepthKeepsTheTreads) {
   const Counted c = countScene(84);
   ASSERT_TRUE(c.estimate.detected);
   EXPECT_EQ(c.estimate.direction, StairDirection::kDescending);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.005);
+}
+
+TEST(StepCount, SpeckledRisersAboveTheCameraStayWhole) {
+  // Ascending in a dark room (scene 131): the risers' depth is speckled with dropouts, and
+  // without bridging their holes they fall apart into crumbs and most steps are lost. The
+  // dropouts along each nosing must not be bridged (the next riser lies a run farther).
+  const Counted c = countScene(131);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_GE(c.visible, 8);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.005);
+}
+
+TEST(StepCount, DistantRisersSplitAlongTheNosingLines) {
+  // Ascending, eleven steps up to 5 m away (scene 198): the far risers touch in the image and
+  // their depth noise hides the gaps between them; the nosing lines part them.
+  const Counted c = countScene(198, true);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_GE(c.visible, 10);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.005);
+}
+
+TEST(StepCount, DistantTreadsOfADescendingFlightSplitAlongTheNosingLines) {
+  // Descending twelve steps (scene 91): the lowest treads touch in the image along their
+  // nosings, a rise apart in height and blurred by depth noise at range.
+  const Counted c = countScene(91, true);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_EQ(c.estimate.direction, StairDirection::kDescending);
+  EXPECT_GE(c.visible, 10);
   EXPECT_EQ(c.estimate.step_count, c.visible);
   EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.005);
 }

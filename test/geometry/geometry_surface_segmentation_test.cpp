@@ -93,6 +93,41 @@ TEST(SurfaceSegmentation, BridgesHolesUpToMaxGap) {
   EXPECT_EQ(components(segmenter, points).size(), 1u);
 }
 
+// Points at `pixels`, `range` metres straight ahead of the origin (the ranges decide bridging).
+void addAtRange(SurfacePoints& points, const std::vector<cv::Point>& pixels, float range) {
+  for (const cv::Point& p : pixels) {
+    points.pixels.push_back(p);
+    points.points.emplace_back(0.001f * p.x, 0.001f * p.y, range);
+  }
+}
+
+TEST(SurfaceSegmentation, BridgesHolesOnlyWhereTheDepthAgrees) {
+  // Two pieces two empty rows apart (as at a nosing, where the sensor drops out), and two
+  // pieces two empty columns apart: one surface when their depth agrees, two when the second
+  // lies 0.2 m farther (the next riser); without the depth check both bridge.
+  const BridgeDepthCheck check{0.015, 0.006};
+  for (const bool vertical : {true, false}) {
+    for (const float far : {2.0f, 2.2f}) {
+      std::vector<cv::Point> near_pixels, far_pixels;
+      addRectangle(near_pixels, 0, 0, 10, 10);
+      if (vertical) {
+        addRectangle(far_pixels, 0, 12, 10, 10);
+      } else {
+        addRectangle(far_pixels, 12, 0, 10, 10);
+      }
+      SurfacePoints points;
+      addAtRange(points, near_pixels, 2.0f);
+      addAtRange(points, far_pixels, far);
+      SurfaceSegmenter segmenter;
+      segmenter.labelComponents(points, cv::Size(30, 30), 1, 2, check);
+      EXPECT_EQ(components(segmenter, points).size(), far == 2.0f ? 1u : 2u)
+          << (vertical ? "rows" : "columns") << " apart, far piece at " << far << " m";
+      segmenter.labelComponents(points, cv::Size(30, 30), 1, 2);
+      EXPECT_EQ(components(segmenter, points).size(), 1u);
+    }
+  }
+}
+
 TEST(SurfaceSegmentation, SpeckledSurfaceStaysOneWithGaps) {
   // 35 % of a surface's pixels left (speckled depth dropouts): below the 8-connected
   // percolation threshold, so the plain components are crumbs; bridging two-cell holes

@@ -22,6 +22,9 @@ struct StairModelParams {
   double max_rise = 0.30;
   double min_run = 0.15;
   double max_run = 0.50;
+  // A stair of a single step must be at least this wide where both its ends are in view
+  // (metres): narrower single "steps" are boxes and clutter.
+  double min_single_step_width = 0.5;
   // Tread normals within this angle of up, riser normals within this angle of horizontal.
   double max_tread_tilt_deg = 15.0;
   double max_riser_tilt_deg = 15.0;
@@ -33,11 +36,11 @@ struct StairModelParams {
   int min_surface_pixels = 400;
   double min_inlier_ratio = 0.5;
   // Pixels of one class up to this many (strided) pixels apart are connected (SegmentationParams::
-  // max_gap): speckled depth dropouts leave a tread's valid pixels in crumbs. Risers are not
-  // bridged: touching risers would then have to be split along the climbing axis, where depth
-  // noise blurs them.
+  // max_gap): speckled depth dropouts leave a surface's valid pixels in crumbs. A riser's holes
+  // are bridged only where the depth either side agrees: the sensor also drops out at each
+  // nosing, where the next riser lies a run farther.
   int tread_max_gap = 2;
-  int riser_max_gap = 0;
+  int riser_max_gap = 2;
   // A tread and a riser belong to one step when the riser's top meets the tread's front edge
   // within this distance (metres).
   double surface_match_distance = 0.06;
@@ -50,6 +53,9 @@ struct StairModelParams {
   // the tread's front edge (metres).
   bool use_lines = true;
   double line_match_distance = 0.06;
+  // Convex lines also split surfaces of one class that touch across a nosing in the image
+  // (risers above the camera, treads of a descending flight) where depth noise hides the gap.
+  bool use_split_lines = true;
   // Floor for every reported one-sigma uncertainty (calibration, mask edges), metres.
   double min_stddev = 0.002;
   // The cloud's pixel stride; 0 = detect it from the pixels.
@@ -137,6 +143,7 @@ class StairModelEstimator {
   std::vector<float> edge_values_;
   std::vector<std::uint8_t> on_border_;
   std::vector<std::uint8_t> on_plane_;
+  std::vector<ImageLine> split_lines_;  // the frame's convex lines in depth-image pixels
   StripEdgeEstimator strip_edges_;
   std::vector<double> bin_x_;
   std::vector<double> bin_y_;

@@ -25,6 +25,19 @@ struct SurfacePoints {
   void clear();
 };
 
+// A straight line in the depth image (pixel indices, centres at integers): the pixels p with
+// normal . (p - point) = 0. A nosing's line separates surfaces of one class that touch in the
+// image: risers above the camera (the tread between them is hidden) and the treads of a
+// descending flight (the riser between them is hidden).
+struct ImageLine {
+  Eigen::Vector2f point = Eigen::Vector2f::Zero();
+  Eigen::Vector2f normal = Eigen::Vector2f::UnitY();  // unit length
+  float side(const cv::Point& pixel) const {
+    return normal.x() * (static_cast<float>(pixel.x) - point.x()) +
+           normal.y() * (static_cast<float>(pixel.y) - point.y());
+  }
+};
+
 // One planar piece of a surface class: a tread or a riser of one step (or part of one).
 // Its points are order[begin, begin + count) of the segmenter that made it.
 struct SurfaceFragment {
@@ -37,6 +50,13 @@ struct SurfaceFragment {
   }
 };
 
+// Holes are bridged only between points whose ranges (median of 3 neighbours each side)
+// differ by at most tolerance + tolerance_per_m2 * range^2 (metres); tolerance 0 = no check.
+struct BridgeDepthCheck {
+  double tolerance = 0.0;
+  double tolerance_per_m2 = 0.0;
+};
+
 struct SegmentationParams {
   // Fragments with fewer points are dropped (already divided by the cloud's stride squared).
   int min_points = 100;
@@ -44,6 +64,7 @@ struct SegmentationParams {
   // or shiny surfaces, distance), and a surface must not fall apart into crumbs. Surfaces that
   // touch through a gap are split again by the height / climbing-axis split below.
   int max_gap = 0;
+  BridgeDepthCheck bridge_depth_step;
   // A fragment is split in two along the split axis (treads: up; risers: their horizontal
   // normal) when the two halves' means are at least min_separation apart and the split is
   // clearly two clusters: an almost empty valley between them (histogram smoothed over
@@ -58,6 +79,10 @@ struct SegmentationParams {
   // horizontal. Fragments whose plane has fewer inliers than min_inlier_ratio are dropped.
   double max_tilt_rad = 0.26;
   double min_inlier_ratio = 0.5;
+  // A fragment that depth alone does not split is cut along a split line (segment()'s
+  // split_lines) when the medians of its two sides along the split axis lie at least
+  // min_separation apart and each side has min_points: depth noise at range blurs the gap
+  // between touching surfaces, not their mean positions.
   // A fragment whose plane holds fewer inliers than this is split even without a clear gap.
   double min_single_ratio = 0.85;
   // Fit treads exactly horizontal and risers exactly vertical (about `up`); the free fit then
@@ -81,14 +106,15 @@ class SurfaceSegmenter {
  public:
   // image_size: the depth image; stride: the cloud's pixel stride. Treads split along up;
   // risers along split_axis when given, else along each component's dominant riser normal.
+  // split_lines (optional): nosing lines fragments may be cut along (SegmentationParams).
   void segment(const SurfacePoints& points, SurfaceClass surface, cv::Size image_size, int stride,
                const Eigen::Vector3d& up, const SegmentationParams& params,
-               std::vector<SurfaceFragment>& fragments,
-               const Eigen::Vector3d* split_axis = nullptr);
+               std::vector<SurfaceFragment>& fragments, const Eigen::Vector3d* split_axis = nullptr,
+               const std::vector<ImageLine>* split_lines = nullptr);
   // The two steps of segment(): label the 8-connected components (bridging holes of up to
-  // max_gap grid cells), then split and fit them.
+  // max_gap grid cells where the depth either side agrees), then split and fit them.
   void labelComponents(const SurfacePoints& points, cv::Size image_size, int stride,
-                       int max_gap = 0);
+                       int max_gap = 0, const BridgeDepthCheck& bridge = BridgeDepthCheck());
   // The horizontal normal of the largest components' planes (risers: the flight's climbing
   // axis, up to sign), weighted by inliers and inlier ratio; false without a usable component.
   bool dominantNormal(const SurfacePoints& points, SurfaceClass surface, const Eigen::Vector3d& up,
@@ -98,7 +124,8 @@ class SurfaceSegmenter {
   // axis is known, merged risers split cleanly along it).
   void resplit(const SurfacePoints& points, SurfaceClass surface, const Eigen::Vector3d& up,
                const SegmentationParams& params, const Eigen::Vector3d* split_axis,
-               std::vector<SurfaceFragment>& fragments);
+               std::vector<SurfaceFragment>& fragments,
+               const std::vector<ImageLine>* split_lines = nullptr);
 
   // Point indices of all fragments (each fragment is a slice); valid until the next segment().
   const std::vector<int>& order() const { return order_; }
@@ -109,6 +136,10 @@ class SurfaceSegmenter {
   }
 
  private:
+  // The split line that cuts indices[0, count) into two sides with separated medians along
+  // axis (the most even such cut), or -1.
+  int chooseSplitLine(const SurfacePoints& points, const int* indices, int count,
+                      const Eigen::Vector3f& axis, const SegmentationParams& params);
   void splitAndFit(const SurfacePoints& points, SurfaceClass surface, const Eigen::Vector3d& up,
                    const SegmentationParams& params, const Eigen::Vector3d* split_axis, int begin,
                    int count, int depth, std::vector<SurfaceFragment>& fragments);
@@ -128,6 +159,8 @@ class SurfaceSegmenter {
   std::vector<int> order_;
   std::vector<float> coordinates_;
   std::vector<double> histogram_;
+  std::vector<float> side_coordinates_[2];
+  const std::vector<ImageLine>* split_lines_ = nullptr;  // during segment() / resplit()
   RobustPlaneFitter fitter_;
 };
 

@@ -39,5 +39,9 @@ void extractVisibleLines(const StairGeometry& geometry, const CameraView& view,
                          const LineVisibilitySettings& settings,
                          std::vector<GroundTruthLine>& lines);
 
+// The lines as a perfect network's line head would report them (confidence 1): the geometry's
+// input in evaluations and tests with ground-truth lines.
+std::vector<StairLine> asStairLines(const std::vector<GroundTruthLine>& lines);
+
 }  // namespace synth
 }  // namespace stairnet

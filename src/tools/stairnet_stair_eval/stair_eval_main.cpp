@@ -26,6 +26,7 @@
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/scene_parameters.hpp"
 #include "stairnet/synth/seeded_random.hpp"
+#include "stairnet/synth/visible_lines.hpp"
 #include "stairnet/synth/visible_steps.hpp"
 
 namespace stairnet {
@@ -467,15 +468,7 @@ int run(const Options& options) {
     // (a) Ground-truth masks, noisy depth.
     cloud_builder.build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR,
                         clouds);
-    lines.clear();
-    for (const synth::GroundTruthLine& gt : frame.lines) {
-      StairLine line;
-      line.type = gt.line.type;
-      line.start = gt.line.start;
-      line.end = gt.line.end;
-      line.confidence = 1.0f;
-      lines.push_back(line);
-    }
+    lines = synth::asStairLines(frame.lines);
     observation.clouds = &clouds;
     observation.lines = options.gt_lines ? &lines : nullptr;
     Stopwatch watch;
