@@ -791,19 +791,23 @@ struct StairModelEstimator::Impl {
   }
 
   // The convex lines in depth-image pixels, for the segmentation to split along.
+  // A line's point (continuous coordinates of the line image) as depth pixel indices (pixel
+  // centres at integers).
+  Eigen::Vector2d depthPixelOf(const cv::Point2f& point) const {
+    const PinholeIntrinsics& k = observation.intrinsics;
+    const cv::Size line_size =
+        observation.line_image_size.area() > 0 ? observation.line_image_size : k.size();
+    return Eigen::Vector2d(point.x * (static_cast<double>(k.width) / line_size.width) - 0.5,
+                           point.y * (static_cast<double>(k.height) / line_size.height) - 0.5);
+  }
+
   void loadSplitLines() {
     self.split_lines_.clear();
     if (!params.use_split_lines || observation.lines == nullptr) return;
-    const cv::Size line_size = observation.line_image_size.area() > 0
-                                   ? observation.line_image_size
-                                   : observation.intrinsics.size();
-    const float sx = static_cast<float>(image_size.width) / line_size.width;
-    const float sy = static_cast<float>(image_size.height) / line_size.height;
     for (const StairLine& line : *observation.lines) {
       if (line.type != LineType::kConvex) continue;
-      // Continuous coordinates -> pixel indices (centres at integers).
-      const Eigen::Vector2f a(line.start.x * sx - 0.5f, line.start.y * sy - 0.5f);
-      const Eigen::Vector2f b(line.end.x * sx - 0.5f, line.end.y * sy - 0.5f);
+      const Eigen::Vector2f a = depthPixelOf(line.start).cast<float>();
+      const Eigen::Vector2f b = depthPixelOf(line.end).cast<float>();
       const Eigen::Vector2f direction = b - a;
       if (!(direction.norm() > 1e-3f) || !direction.allFinite()) continue;
       ImageLine split;
@@ -818,21 +822,17 @@ struct StairModelEstimator::Impl {
   void refineNosingsWithLines(const Axes& axes) {
     if (!params.use_lines || observation.lines == nullptr) return;
     const PinholeIntrinsics& k = observation.intrinsics;
-    const cv::Size line_size =
-        observation.line_image_size.area() > 0 ? observation.line_image_size : k.size();
-    const double sx = static_cast<double>(k.width) / line_size.width;
-    const double sy = static_cast<double>(k.height) / line_size.height;
     const Eigen::Matrix3d rotation = observation.target_from_camera.linear();
     constexpr int kSamples = 9;
     Eigen::Vector3d rays[kSamples];
     for (const StairLine& line : *observation.lines) {
       if (line.type != LineType::kConvex) continue;
+      const Eigen::Vector2d start = depthPixelOf(line.start);
+      const Eigen::Vector2d end = depthPixelOf(line.end);
       for (int s = 0; s < kSamples; ++s) {
-        const double f = (s + 0.5) / kSamples;
-        // Continuous image coordinates -> depth pixel indices (pixel centres at integers).
-        const double u = (line.start.x + f * (line.end.x - line.start.x)) * sx - 0.5;
-        const double v = (line.start.y + f * (line.end.y - line.start.y)) * sy - 0.5;
-        rays[s] = rotation * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+        const Eigen::Vector2d pixel = start + ((s + 0.5) / kSamples) * (end - start);
+        rays[s] =
+            rotation * Eigen::Vector3d((pixel.x() - k.cx) / k.fx, (pixel.y() - k.cy) / k.fy, 1.0);
       }
       int best = -1;
       double best_distance = params.line_match_distance, best_x = 0.0;

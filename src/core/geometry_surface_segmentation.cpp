@@ -331,15 +331,19 @@ void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass sur
       otsuSplit(coordinates_, params.histogram_bin, params.min_separation, histogram_);
   const bool can_split =
       depth < params.max_depth && split.valid && split.separation() >= params.min_separation;
-  const auto split_here = [&]() {
-    const auto threshold = static_cast<float>(split.threshold);
-    int* middle = std::partition(indices, indices + count, [&](int index) {
-      return axis_f.dot(points.points[static_cast<std::size_t>(index)]) < threshold;
-    });
+  // Moves the points where in_first_part(index) holds to the front and splits both parts.
+  const auto split_by = [&](auto in_first_part) {
+    int* middle = std::partition(indices, indices + count, in_first_part);
     const int low_count = static_cast<int>(middle - indices);
     splitAndFit(points, surface, up, params, split_axis, begin, low_count, depth + 1, fragments);
     splitAndFit(points, surface, up, params, split_axis, begin + low_count, count - low_count,
                 depth + 1, fragments);
+  };
+  const auto split_here = [&]() {
+    const auto threshold = static_cast<float>(split.threshold);
+    split_by([&](int index) {
+      return axis_f.dot(points.points[static_cast<std::size_t>(index)]) < threshold;
+    });
   };
   if (can_split && (split.valley_ratio <= params.max_valley_ratio ||
                     split.bimodality() >= params.min_bimodality)) {
@@ -351,13 +355,9 @@ void SurfaceSegmenter::splitAndFit(const SurfacePoints& points, SurfaceClass sur
     const int line = chooseSplitLine(points, indices, count, axis_f, params);
     if (line >= 0) {
       const ImageLine& cut = (*split_lines_)[static_cast<std::size_t>(line)];
-      int* middle = std::partition(indices, indices + count, [&](int index) {
+      split_by([&](int index) {
         return cut.side(points.pixels[static_cast<std::size_t>(index)]) < 0.0f;
       });
-      const int low_count = static_cast<int>(middle - indices);
-      splitAndFit(points, surface, up, params, split_axis, begin, low_count, depth + 1, fragments);
-      splitAndFit(points, surface, up, params, split_axis, begin + low_count, count - low_count,
-                  depth + 1, fragments);
       return;
     }
   }
