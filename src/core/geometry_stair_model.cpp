@@ -7,6 +7,7 @@
 #include <string>
 
 #include "stairnet/depth_pixel.hpp"
+#include "stairnet/geometry/depth_tolerance.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
 #include "stairnet/geometry/strip_edges.hpp"
 #include "stairnet/stopwatch.hpp"
@@ -29,15 +30,6 @@ constexpr double kMinTreadBelowCamera = 0.03;
 // A riser whose normal turns farther than this from the climbing axis is no riser of the
 // flight (degrees).
 constexpr double kMaxRiserYawDeg = 30.0;
-
-// A measured depth lies on a plane when it is this close to the plane's along its ray (metres,
-// and per square metre of range): the depth noise. Used by the floor test and by the strips'
-// depth support.
-constexpr double kPlaneDistance = 0.015;
-constexpr double kPlaneDistancePerM2 = 0.006;
-double planeTolerance(double range_squared) {
-  return kPlaneDistance + kPlaneDistancePerM2 * range_squared;
-}
 
 // The floor test of a tread seen without a riser: depth samples across its width this far
 // (metres) in front of its front edge, on its plane within planeTolerance; the plane goes on
@@ -967,6 +959,16 @@ struct StairModelEstimator::Impl {
     buildSteps(axes);
     refineNosingsWithLines(axes);
     fillEstimate(axes, sign, estimate);
+    if (params.extend_flight && estimate.detected) {
+      FlightExtensionInput input;
+      input.intrinsics = observation.intrinsics;
+      input.target_from_camera = observation.target_from_camera;
+      input.depth = observation.depth;
+      FlightExtensionParams extension = self.extender_.params();
+      extension.min_surface_pixels = params.min_surface_pixels;
+      self.extender_.setParams(extension);
+      self.extender_.extend(input, estimate);
+    }
     self.debug_.model_ms = watch.lap();
   }
 

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "stairnet/camera_intrinsics.hpp"
+#include "stairnet/geometry/flight_extension.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
 #include "stairnet/geometry/strip_edges.hpp"
 #include "stairnet/geometry/surface_segmentation.hpp"
@@ -56,6 +57,9 @@ struct StairModelParams {
   // Convex lines also split surfaces of one class that touch across a nosing in the image
   // (risers above the camera, treads of a descending flight) where depth noise hides the gap.
   bool use_split_lines = true;
+  // Continue the flight beyond its far end where the depth shows the steps its rise and run
+  // predict (FlightExtender): the far steps' surfaces no longer separate in the masks.
+  bool extend_flight = true;
   // Floor for every reported one-sigma uncertainty (calibration, mask edges), metres.
   double min_stddev = 0.002;
   // The cloud's pixel stride; 0 = detect it from the pixels.
@@ -137,6 +141,7 @@ class StairModelEstimator {
   SurfaceSegmenter tread_segmenter_;
   SurfaceSegmenter riser_segmenter_;
   RobustPlaneFitter fitter_;
+  FlightExtender extender_;
   // Per-frame scratch (kept so that warm frames do not reallocate).
   std::vector<float> along_;
   std::vector<float> lateral_;

@@ -1,0 +1,324 @@
+#include "stairnet/geometry/flight_extension.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stairnet/depth_pixel.hpp"
+#include "stairnet/geometry/depth_tolerance.hpp"
+
+namespace stairnet {
+namespace {
+
+// About this many depth pixels are tested per predicted step (a coarser grid beyond).
+constexpr double kMaxSamples = 8000.0;
+// Evidence is taken from the middle of a predicted surface only: this share of its extent is
+// left out at each end (the neighbours' edges, the nosing's rounding, the mask's blur).
+constexpr double kEndMargin = 0.03;
+constexpr double kLateralMargin = 0.01;
+// A surface is seen only from its front: the camera at least this far in front of its plane.
+constexpr double kMinViewDistance = 0.03;
+// The floor test of a tread seen without its riser: the band this many runs deep in front of
+// its nosing (from this far in front, metres) lies on its plane in this share of the band's
+// pixels (at least this many).
+constexpr double kFrontBand = 0.5;
+constexpr double kFrontGap = 0.03;
+constexpr double kFrontContinuesShare = 0.5;
+constexpr double kMinFrontPixels = 100.0;
+// The nosing must be in the image: samples along it, projected.
+constexpr int kNosingSamples = 9;
+// A riser's plane lies this far (metres) behind its nosing at most (the overhang).
+constexpr double kMaxRiserOffset = 0.08;
+constexpr double kMinStddev = 0.002;
+
+double medianOf(std::vector<float>& values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// Standard error of the median from the median absolute deviation.
+double medianStddev(std::vector<float>& values, double median) {
+  if (values.size() < 2) return kNotEstimated;
+  for (float& v : values) v = std::abs(v - static_cast<float>(median));
+  const double sigma = 1.4826 * medianOf(values);
+  return std::max(kMinStddev, 1.2533 * sigma / std::sqrt(static_cast<double>(values.size())));
+}
+
+// x of a riser plane (target frame) in the stair frame at (y, z).
+double riserX(const Plane& riser_target, const Eigen::Isometry3d& stair_pose, double y, double z) {
+  const Eigen::Vector3d normal = stair_pose.linear().transpose() * riser_target.normal;
+  const double offset = riser_target.offset + riser_target.normal.dot(stair_pose.translation());
+  if (std::abs(normal.x()) < 1e-6) return kNotEstimated;
+  return -(normal.y() * y + normal.z() * z + offset) / normal.x();
+}
+
+bool projects(const PinholeIntrinsics& k, const Eigen::Vector3d& camera_point) {
+  if (!(camera_point.z() > 0.0)) return false;
+  const double u = k.fx * camera_point.x() / camera_point.z() + k.cx;
+  const double v = k.fy * camera_point.y() / camera_point.z() + k.cy;
+  return u >= 0.0 && v >= 0.0 && u < k.width && v < k.height;
+}
+
+}  // namespace
+
+FlightExtender::FlightExtender(FlightExtensionParams params) : params_(params) {}
+
+FlightExtender::Support FlightExtender::treadSupport(double height, double x_min, double x_max,
+                                                     double y_min, double y_max, double separation,
+                                                     std::vector<float>* heights) const {
+  Support support;
+  // Seen only from above.
+  if (!(camera_.z() > height + kMinViewDistance)) return support;
+  const auto z = static_cast<float>(height);
+  const auto x_lo = static_cast<float>(x_min), x_hi = static_cast<float>(x_max);
+  const auto y_lo = static_cast<float>(y_min), y_hi = static_cast<float>(y_max);
+  const auto apart = static_cast<float>(separation / params_.min_separation_tolerances);
+  for (const Eigen::Vector3f& ray : rays_) {
+    if (!(ray.z() < 0.0f)) continue;
+    // The ray meets the plane at t (in units of the ray; 1 = the measured point).
+    const float t = (z - camera_.z()) / ray.z();
+    const float x = camera_.x() + t * ray.x();
+    const float y = camera_.y() + t * ray.y();
+    if (!(x > x_lo && x < x_hi && y > y_lo && y < y_hi)) continue;
+    const float range2 = ray.squaredNorm();
+    const float range = std::sqrt(range2);
+    const auto tolerance = static_cast<float>(planeTolerance(range2));
+    const float residual = (t - 1.0f) * range;
+    // In front of the plane: an occluder (the step above hides a tread's back), no evidence.
+    // Where the other surface lies within the depth noise along the ray (surface one rise lower
+    // at rise / |cos| farther), the pixel cannot tell them apart.
+    if (residual > tolerance || apart * range < tolerance * -ray.z()) continue;
+    ++support.candidates;
+    if (residual >= -tolerance) {
+      ++support.on_plane;
+      if (heights != nullptr) heights->push_back(camera_.z() + ray.z());
+    }
+  }
+  return support;
+}
+
+FlightExtender::Support FlightExtender::riserSupport(double position, double z_min, double z_max,
+                                                     double y_min, double y_max, double separation,
+                                                     std::vector<float>* positions) const {
+  Support support;
+  // Seen only from its downstairs side.
+  if (!(camera_.x() < position - kMinViewDistance)) return support;
+  const auto x = static_cast<float>(position);
+  const auto z_lo = static_cast<float>(z_min), z_hi = static_cast<float>(z_max);
+  const auto y_lo = static_cast<float>(y_min), y_hi = static_cast<float>(y_max);
+  const auto apart = static_cast<float>(separation / params_.min_separation_tolerances);
+  for (const Eigen::Vector3f& ray : rays_) {
+    if (!(ray.x() > 0.0f)) continue;
+    const float t = (x - camera_.x()) / ray.x();
+    const float z = camera_.z() + t * ray.z();
+    const float y = camera_.y() + t * ray.y();
+    if (!(z > z_lo && z < z_hi && y > y_lo && y < y_hi)) continue;
+    const float range2 = ray.squaredNorm();
+    const float range = std::sqrt(range2);
+    const auto tolerance = static_cast<float>(planeTolerance(range2));
+    const float residual = (t - 1.0f) * range;
+    // The next riser lies a run farther: run / |cos| along the ray.
+    if (residual > tolerance || apart * range < tolerance * ray.x()) continue;
+    ++support.candidates;
+    if (residual >= -tolerance) {
+      ++support.on_plane;
+      if (positions != nullptr) positions->push_back(camera_.x() + ray.x());
+    }
+  }
+  return support;
+}
+
+void FlightExtender::sampleRays(const FlightExtensionInput& input,
+                                const Eigen::Isometry3d& camera_from_stair, double nosing_x,
+                                double height, double rise, double run, double riser_offset,
+                                double y_low, double y_high) {
+  rays_.clear();
+  point_weight_ = 1.0;
+  const PinholeIntrinsics& k = input.intrinsics;
+  const cv::Mat& depth = *input.depth;
+  // The image box of the predicted tread and riser (corners in front of the camera).
+  double u_min = k.width, u_max = -1.0, v_min = k.height, v_max = -1.0;
+  for (const double x : {nosing_x - kFrontBand * run, nosing_x + riser_offset, nosing_x + run}) {
+    for (const double z : {height, height - rise}) {
+      for (const double y : {y_low, y_high}) {
+        const Eigen::Vector3d p = camera_from_stair * Eigen::Vector3d(x, y, z);
+        if (!(p.z() > 0.05)) continue;
+        const double u = k.fx * p.x() / p.z() + k.cx;
+        const double v = k.fy * p.y() / p.z() + k.cy;
+        u_min = std::min(u_min, u);
+        u_max = std::max(u_max, u);
+        v_min = std::min(v_min, v);
+        v_max = std::max(v_max, v);
+      }
+    }
+  }
+  const int col_begin = std::max(0, static_cast<int>(std::floor(u_min)));
+  const int col_end =
+      std::min(std::min(k.width, depth.cols), static_cast<int>(std::ceil(u_max)) + 1);
+  const int row_begin = std::max(0, static_cast<int>(std::floor(v_min)));
+  const int row_end =
+      std::min(std::min(k.height, depth.rows), static_cast<int>(std::ceil(v_max)) + 1);
+  if (col_end <= col_begin || row_end <= row_begin) return;
+  const double area = static_cast<double>(col_end - col_begin) * (row_end - row_begin);
+  const int grid = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / kMaxSamples))));
+  point_weight_ = static_cast<double>(grid) * grid;
+  const Eigen::Isometry3d stair_from_camera = camera_from_stair.inverse();
+  const Eigen::Matrix3f rotation = stair_from_camera.linear().cast<float>();
+  const auto inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  const auto cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+  for (int v = row_begin; v < row_end; v += grid) {
+    for (int u = col_begin; u < col_end; u += grid) {
+      const float z = depthMetres(depth, u, v);
+      if (std::isnan(z)) continue;
+      // The camera is the ray's origin: the ray is the point relative to it, rotated.
+      const Eigen::Vector3f camera_point((static_cast<float>(u) - cx) * inv_fx * z,
+                                         (static_cast<float>(v) - cy) * inv_fy * z, z);
+      rays_.push_back(rotation * camera_point);
+    }
+  }
+}
+
+int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& estimate) {
+  if (!estimate.detected || estimate.steps.size() < 2 ||
+      estimate.direction == StairDirection::kUnknown || !std::isfinite(estimate.mean_rise) ||
+      !std::isfinite(estimate.mean_run) || estimate.mean_rise <= 0.0 || estimate.mean_run <= 0.0 ||
+      !input.intrinsics.valid() || input.depth == nullptr || input.depth->empty()) {
+    return 0;
+  }
+  const double sign = estimate.direction == StairDirection::kAscending ? 1.0 : -1.0;
+  const double rise = estimate.mean_rise;
+  const double run = estimate.mean_run;
+  const Eigen::Isometry3d stair_from_target = estimate.stair_pose.inverse();
+  const Eigen::Isometry3d camera_from_stair =
+      input.target_from_camera.inverse() * estimate.stair_pose;
+  const Eigen::Vector3d camera = stair_from_target * input.target_from_camera.translation();
+  camera_ = camera.cast<float>();
+
+  // Where the risers stand behind their nosings (the overhang), from the flight's own.
+  std::vector<float> offsets;
+  for (const StairStepEstimate& step : estimate.steps) {
+    if (!step.has_riser || !std::isfinite(step.rise)) continue;
+    const double y = stair_from_target.linear().row(1).dot(step.nosingCentre()) +
+                     stair_from_target.translation().y();
+    const double x =
+        riserX(step.riser_plane, estimate.stair_pose, y, step.height - 0.5 * step.rise);
+    if (std::isfinite(x)) offsets.push_back(static_cast<float>(x - step.nosing_x));
+  }
+  const double riser_offset =
+      offsets.empty() ? 0.0 : std::clamp(medianOf(offsets), 0.0, kMaxRiserOffset);
+
+  const StairStepEstimate& last = estimate.steps.back();
+  double y_low = std::min(stair_from_target.linear().row(1).dot(last.nosing_start),
+                          stair_from_target.linear().row(1).dot(last.nosing_end)) +
+                 stair_from_target.translation().y();
+  double y_high = std::max(stair_from_target.linear().row(1).dot(last.nosing_start),
+                           stair_from_target.linear().row(1).dot(last.nosing_end)) +
+                  stair_from_target.translation().y();
+  if (!std::isfinite(y_low) || !std::isfinite(y_high) || y_high - y_low < 4 * kLateralMargin) {
+    return 0;
+  }
+
+  int added = 0;
+  double previous_x = last.nosing_x, previous_z = last.height;
+  bool previous_height_measured = true, previous_nosing_measured = true;
+  while (added < params_.max_added_steps) {
+    const double nosing_x = previous_x + sign * run;
+    const double height = previous_z + sign * rise;
+    int in_view = 0;
+    for (int s = 0; s < kNosingSamples; ++s) {
+      const double y = y_low + s / (kNosingSamples - 1.0) * (y_high - y_low);
+      in_view +=
+          projects(input.intrinsics, camera_from_stair * Eigen::Vector3d(nosing_x, y, height));
+    }
+    if (in_view == 0) break;
+
+    sampleRays(input, camera_from_stair, nosing_x, height, rise, run, riser_offset, y_low, y_high);
+    const double y_min = y_low + kLateralMargin, y_max = y_high - kLateralMargin;
+    tread_heights_.clear();
+    riser_positions_.clear();
+    const Support tread_support =
+        treadSupport(height, nosing_x + kEndMargin * run, nosing_x + (1.0 - kEndMargin) * run,
+                     y_min, y_max, rise, &tread_heights_);
+    const double riser_x = nosing_x + riser_offset;
+    const Support riser_support =
+        riserSupport(riser_x, height - (1.0 - kEndMargin) * rise, height - kEndMargin * rise, y_min,
+                     y_max, run, &riser_positions_);
+    const double min_points = params_.min_surface_pixels / point_weight_;
+    const auto supported = [&](const Support& s) {
+      return s.on_plane >= min_points && s.on_plane >= params_.min_on_plane_share * s.candidates;
+    };
+    const bool tread = supported(tread_support);
+    const bool riser = supported(riser_support);
+    if (!tread && !riser) break;
+
+    StairStepEstimate step;
+    step.index = static_cast<int>(estimate.steps.size());
+    step.height = height;
+    step.nosing_x = nosing_x;
+    double height_stddev = kNotEstimated, nosing_stddev = kNotEstimated;
+    if (tread) {
+      step.height = medianOf(tread_heights_);
+      height_stddev = medianStddev(tread_heights_, step.height);
+    }
+    if (riser) {
+      const double position = medianOf(riser_positions_);
+      nosing_stddev = medianStddev(riser_positions_, position);
+      step.nosing_x = position - riser_offset;
+    }
+    // A tread seen without its riser is the floor or a landing where its plane goes on in
+    // front of the nosing: at a real nosing the rays there pass the plane and meet the step
+    // below, a rise lower.
+    if (tread && !riser) {
+      const Support front = treadSupport(step.height, step.nosing_x - kFrontBand * run,
+                                         step.nosing_x - kFrontGap, y_min, y_max, rise, nullptr);
+      if (front.candidates * point_weight_ >= kMinFrontPixels &&
+          front.on_plane >= kFrontContinuesShare * front.candidates) {
+        break;
+      }
+    }
+    const Eigen::Vector3d up = estimate.up();
+    const Eigen::Vector3d downstairs = -estimate.climbDirection();
+    step.nosing_start = estimate.stair_pose * Eigen::Vector3d(step.nosing_x, y_low, step.height);
+    step.nosing_end = estimate.stair_pose * Eigen::Vector3d(step.nosing_x, y_high, step.height);
+    if (tread) {
+      step.has_tread = true;
+      step.tread_plane = Plane{up, -up.dot(step.nosing_start)};
+      step.tread_point_count = static_cast<int>(tread_support.on_plane * point_weight_);
+      estimate.tread_point_count += step.tread_point_count;
+    }
+    if (riser) {
+      step.has_riser = true;
+      const Eigen::Vector3d on_riser =
+          estimate.stair_pose * Eigen::Vector3d(step.nosing_x + riser_offset, y_low, step.height);
+      step.riser_plane = Plane{downstairs, -downstairs.dot(on_riser)};
+      step.riser_point_count = static_cast<int>(riser_support.on_plane * point_weight_);
+      estimate.riser_point_count += step.riser_point_count;
+    }
+
+    // The rise and run between the new step and the one it joins, where both were measured
+    // (walking order: a rise belongs to the upper step of the pair, a run to the lower).
+    StairStepEstimate& joined = estimate.steps.back();
+    const bool height_pair = tread && previous_height_measured;
+    const bool nosing_pair = riser && previous_nosing_measured;
+    StairStepEstimate& upper = sign > 0 ? step : joined;
+    StairStepEstimate& lower = sign > 0 ? joined : step;
+    if (height_pair && !std::isfinite(upper.rise)) {
+      upper.rise = upper.height - lower.height;
+      upper.rise_stddev = std::hypot(height_stddev, kMinStddev);
+    }
+    if (nosing_pair && !std::isfinite(lower.run)) {
+      lower.run = upper.nosing_x - lower.nosing_x;
+      lower.run_stddev = std::hypot(nosing_stddev, kMinStddev);
+    }
+    estimate.steps.push_back(step);
+    previous_x = step.nosing_x;
+    previous_z = step.height;
+    previous_height_measured = tread;
+    previous_nosing_measured = riser;
+    ++added;
+  }
+  estimate.step_count = static_cast<int>(estimate.steps.size());
+  return added;
+}
+
+}  // namespace stairnet
