@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <cstdio>
+#include <cstdlib>
 
 #include "stairnet/depth_pixel.hpp"
 #include "stairnet/geometry/depth_tolerance.hpp"
@@ -15,6 +18,7 @@ constexpr double kMaxSamples = 8000.0;
 // left out at each end (the neighbours' edges, the nosing's rounding, the mask's blur).
 constexpr double kEndMargin = 0.03;
 constexpr double kLateralMargin = 0.01;
+constexpr double kMinWidth = 0.1;
 // A surface is seen only from its front: the camera at least this far in front of its plane.
 constexpr double kMinViewDistance = 0.03;
 // The floor test of a tread seen without its riser: the band this many runs deep in front of
@@ -26,15 +30,21 @@ constexpr double kFrontContinuesShare = 0.5;
 constexpr double kMinFrontPixels = 100.0;
 // The nosing must be in the image: samples along it, projected.
 constexpr int kNosingSamples = 9;
+// The prediction is refined from the depth over this many runs in front of the predicted
+// nosing; the tread's front edge is this quantile of its on-plane points along the stair.
+constexpr double kSearchRuns = 0.3;
+constexpr double kFrontQuantile = 0.03;
 // A riser's plane lies this far (metres) behind its nosing at most (the overhang).
 constexpr double kMaxRiserOffset = 0.08;
 constexpr double kMinStddev = 0.002;
 
-double medianOf(std::vector<float>& values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
+double quantileOf(std::vector<float>& values, double quantile) {
+  const auto at = values.begin() + static_cast<std::ptrdiff_t>(quantile * (values.size() - 1));
+  std::nth_element(values.begin(), at, values.end());
+  return *at;
 }
+
+double medianOf(std::vector<float>& values) { return quantileOf(values, 0.5); }
 
 // Standard error of the median from the median absolute deviation.
 double medianStddev(std::vector<float>& values, double median) {
@@ -65,7 +75,8 @@ FlightExtender::FlightExtender(FlightExtensionParams params) : params_(params) {
 
 FlightExtender::Support FlightExtender::treadSupport(double height, double x_min, double x_max,
                                                      double y_min, double y_max, double separation,
-                                                     std::vector<float>* heights) const {
+                                                     std::vector<float>* heights,
+                                                     std::vector<float>* fronts) const {
   Support support;
   // Seen only from above.
   if (!(camera_.z() > height + kMinViewDistance)) return support;
@@ -92,6 +103,7 @@ FlightExtender::Support FlightExtender::treadSupport(double height, double x_min
     if (residual >= -tolerance) {
       ++support.on_plane;
       if (heights != nullptr) heights->push_back(camera_.z() + ray.z());
+      if (fronts != nullptr) fronts->push_back(x);
     }
   }
   return support;
@@ -207,14 +219,20 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
   const double riser_offset =
       offsets.empty() ? 0.0 : std::clamp(medianOf(offsets), 0.0, kMaxRiserOffset);
 
+  // Sideways the flight spans its steps' nosings (one step's mask may stop short of the stair's
+  // side).
   const StairStepEstimate& last = estimate.steps.back();
-  double y_low = std::min(stair_from_target.linear().row(1).dot(last.nosing_start),
-                          stair_from_target.linear().row(1).dot(last.nosing_end)) +
-                 stair_from_target.translation().y();
-  double y_high = std::max(stair_from_target.linear().row(1).dot(last.nosing_start),
-                           stair_from_target.linear().row(1).dot(last.nosing_end)) +
-                  stair_from_target.translation().y();
-  if (!std::isfinite(y_low) || !std::isfinite(y_high) || y_high - y_low < 4 * kLateralMargin) {
+  double y_low = std::numeric_limits<double>::infinity();
+  double y_high = -std::numeric_limits<double>::infinity();
+  for (const StairStepEstimate& step : estimate.steps) {
+    for (const Eigen::Vector3d& end : {step.nosing_start, step.nosing_end}) {
+      const double y = (stair_from_target * end).y();
+      if (!std::isfinite(y)) continue;
+      y_low = std::min(y_low, y);
+      y_high = std::max(y_high, y);
+    }
+  }
+  if (!std::isfinite(y_low) || !std::isfinite(y_high) || y_high - y_low < kMinWidth) {
     return 0;
   }
 
@@ -222,8 +240,8 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
   double previous_x = last.nosing_x, previous_z = last.height;
   bool previous_height_measured = true, previous_nosing_measured = true;
   while (added < params_.max_added_steps) {
-    const double nosing_x = previous_x + sign * run;
-    const double height = previous_z + sign * rise;
+    double nosing_x = previous_x + sign * run;
+    double height = previous_z + sign * rise;
     int in_view = 0;
     for (int s = 0; s < kNosingSamples; ++s) {
       const double y = y_low + s / (kNosingSamples - 1.0) * (y_high - y_low);
@@ -234,21 +252,40 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
 
     sampleRays(input, camera_from_stair, nosing_x, height, rise, run, riser_offset, y_low, y_high);
     const double y_min = y_low + kLateralMargin, y_max = y_high - kLateralMargin;
+    const double min_points = params_.min_surface_pixels / point_weight_;
+    // The prediction carries the flight's errors (a rise off by 1 cm is 5 cm after five steps):
+    // first move it to what the depth shows. The tread's height is its points' median and its
+    // nosing where they begin (rays in front of a nosing pass the plane and meet the step
+    // below); the riser's position is its points' median.
+    tread_heights_.clear();
+    tread_fronts_.clear();
+    const Support wide_tread =
+        treadSupport(height, nosing_x - kSearchRuns * run, nosing_x + (1.0 - kEndMargin) * run,
+                     y_min, y_max, rise, &tread_heights_, &tread_fronts_);
+    if (wide_tread.on_plane >= min_points) {
+      height = medianOf(tread_heights_);
+      nosing_x = quantileOf(tread_fronts_, kFrontQuantile);
+    }
+    riser_positions_.clear();
+    const Support near_riser =
+        riserSupport(nosing_x + riser_offset, height - (1.0 - kEndMargin) * rise,
+                     height - kEndMargin * rise, y_min, y_max, run, &riser_positions_);
+    if (near_riser.on_plane >= min_points) nosing_x = medianOf(riser_positions_) - riser_offset;
     tread_heights_.clear();
     riser_positions_.clear();
     const Support tread_support =
         treadSupport(height, nosing_x + kEndMargin * run, nosing_x + (1.0 - kEndMargin) * run,
-                     y_min, y_max, rise, &tread_heights_);
+                     y_min, y_max, rise, &tread_heights_, nullptr);
     const double riser_x = nosing_x + riser_offset;
     const Support riser_support =
         riserSupport(riser_x, height - (1.0 - kEndMargin) * rise, height - kEndMargin * rise, y_min,
                      y_max, run, &riser_positions_);
-    const double min_points = params_.min_surface_pixels / point_weight_;
     const auto supported = [&](const Support& s) {
-      return s.on_plane >= min_points && s.on_plane >= params_.min_on_plane_share * s.candidates;
+      return s.candidates >= min_points && s.on_plane >= params_.min_on_plane_share * s.candidates;
     };
     const bool tread = supported(tread_support);
     const bool riser = supported(riser_support);
+    if (std::getenv("EXT_DEBUG")) std::fprintf(stderr, "ext: k %d x %.2f z %.2f (pred %.2f %.2f) rays %zu tread %d/%d wide %d riser %d/%d near %d min %.0f cam %.2f %.2f %.2f\n", added, nosing_x, height, previous_x + sign * run, previous_z + sign * rise, rays_.size(), tread_support.on_plane, tread_support.candidates, wide_tread.on_plane, riser_support.on_plane, riser_support.candidates, near_riser.on_plane, min_points, camera_.x(), camera_.y(), camera_.z());
     if (!tread && !riser) break;
 
     StairStepEstimate step;
@@ -270,7 +307,8 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
     // below, a rise lower.
     if (tread && !riser) {
       const Support front = treadSupport(step.height, step.nosing_x - kFrontBand * run,
-                                         step.nosing_x - kFrontGap, y_min, y_max, rise, nullptr);
+                                         step.nosing_x - kFrontGap, y_min, y_max, rise, nullptr,
+                                         nullptr);
       if (front.candidates * point_weight_ >= kMinFrontPixels &&
           front.on_plane >= kFrontContinuesShare * front.candidates) {
         break;

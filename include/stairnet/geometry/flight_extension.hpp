@@ -66,9 +66,11 @@ class FlightExtender {
                   double nosing_x, double height, double rise, double run, double riser_offset,
                   double y_low, double y_high);
   // A horizontal patch at `height` (x, y within the limits), the surface one `separation` lower
-  // its alternative; the on-plane points' heights go to `heights`.
+  // its alternative; the on-plane points' heights go to `heights`, their x on the plane to
+  // `fronts`.
   Support treadSupport(double height, double x_min, double x_max, double y_min, double y_max,
-                       double separation, std::vector<float>* heights) const;
+                       double separation, std::vector<float>* heights,
+                       std::vector<float>* fronts) const;
   // A vertical patch at x = `position` facing downstairs, the surface one `separation` farther
   // its alternative; the on-plane points' x go to `positions`.
   Support riserSupport(double position, double z_min, double z_max, double y_min, double y_max,
@@ -80,8 +82,9 @@ class FlightExtender {
   std::vector<Eigen::Vector3f> rays_;
   Eigen::Vector3f camera_ = Eigen::Vector3f::Zero();
   double point_weight_ = 1.0;
-  mutable std::vector<float> tread_heights_;
-  mutable std::vector<float> riser_positions_;
+  std::vector<float> tread_heights_;
+  std::vector<float> tread_fronts_;
+  std::vector<float> riser_positions_;
 };
 
 }  // namespace stairnet
