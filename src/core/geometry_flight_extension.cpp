@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "stairnet/depth_pixel.hpp"
 #include "stairnet/geometry/depth_tolerance.hpp"
@@ -21,13 +21,13 @@ constexpr double kLateralMargin = 0.01;
 constexpr double kMinWidth = 0.1;
 // A surface is seen only from its front: the camera at least this far in front of its plane.
 constexpr double kMinViewDistance = 0.03;
-// The floor test of a tread seen without its riser: the band this many runs deep in front of
-// its nosing (from this far in front, metres) lies on its plane in this share of the band's
-// pixels (at least this many).
-constexpr double kFrontBand = 0.5;
-constexpr double kFrontGap = 0.03;
-constexpr double kFrontContinuesShare = 0.5;
-constexpr double kMinFrontPixels = 100.0;
+// The floor and landing tests of a tread seen without its riser: the band this many runs deep
+// in front of its nosing, or behind its back edge (from this far off the edge, metres), lies on
+// its plane in this share of the band's pixels (at least this many).
+constexpr double kBand = 0.5;
+constexpr double kBandGap = 0.03;
+constexpr double kBandContinuesShare = 0.5;
+constexpr double kMinBandPixels = 100.0;
 // The nosing must be in the image: samples along it, projected.
 constexpr int kNosingSamples = 9;
 // The prediction is refined from the depth over this many runs in front of the predicted
@@ -37,6 +37,9 @@ constexpr double kFrontQuantile = 0.03;
 // A riser's plane lies this far (metres) behind its nosing at most (the overhang).
 constexpr double kMaxRiserOffset = 0.08;
 constexpr double kMinStddev = 0.002;
+// A surface's evidence may lie on its edges' neighbours in at most this share.
+constexpr double kMaxAmbiguousShare = 0.5;
+constexpr double kEdgeBand = 0.15;
 
 double quantileOf(std::vector<float>& values, double quantile) {
   const auto at = values.begin() + static_cast<std::ptrdiff_t>(quantile * (values.size() - 1));
@@ -75,6 +78,7 @@ FlightExtender::FlightExtender(FlightExtensionParams params) : params_(params) {
 
 FlightExtender::Support FlightExtender::treadSupport(double height, double x_min, double x_max,
                                                      double y_min, double y_max, double separation,
+                                                     const Edges& risers,
                                                      std::vector<float>* heights,
                                                      std::vector<float>* fronts) const {
   Support support;
@@ -102,6 +106,12 @@ FlightExtender::Support FlightExtender::treadSupport(double height, double x_min
     ++support.candidates;
     if (residual >= -tolerance) {
       ++support.on_plane;
+      // A point within the depth noise of a riser's plane at the tread's edge lies on both.
+      const float point_x = camera_.x() + ray.x();
+      const float noise_x =
+          std::max(static_cast<float>(risers.band), tolerance * std::abs(ray.x()) / range);
+      support.ambiguous += std::abs(point_x - static_cast<float>(risers.low)) <= noise_x ||
+                           std::abs(point_x - static_cast<float>(risers.high)) <= noise_x;
       if (heights != nullptr) heights->push_back(camera_.z() + ray.z());
       if (fronts != nullptr) fronts->push_back(x);
     }
@@ -111,6 +121,7 @@ FlightExtender::Support FlightExtender::treadSupport(double height, double x_min
 
 FlightExtender::Support FlightExtender::riserSupport(double position, double z_min, double z_max,
                                                      double y_min, double y_max, double separation,
+                                                     const Edges& treads,
                                                      std::vector<float>* positions) const {
   Support support;
   // Seen only from its downstairs side.
@@ -134,6 +145,13 @@ FlightExtender::Support FlightExtender::riserSupport(double position, double z_m
     ++support.candidates;
     if (residual >= -tolerance) {
       ++support.on_plane;
+      // A point within the depth noise of a tread's plane at the riser's edge lies on both (the
+      // floor in front of a riser meets it at its bottom).
+      const float point_z = camera_.z() + ray.z();
+      const float noise_z =
+          std::max(static_cast<float>(treads.band), tolerance * std::abs(ray.z()) / range);
+      support.ambiguous += std::abs(point_z - static_cast<float>(treads.low)) <= noise_z ||
+                           std::abs(point_z - static_cast<float>(treads.high)) <= noise_z;
       if (positions != nullptr) positions->push_back(camera_.x() + ray.x());
     }
   }
@@ -150,7 +168,10 @@ void FlightExtender::sampleRays(const FlightExtensionInput& input,
   const cv::Mat& depth = *input.depth;
   // The image box of the predicted tread and riser (corners in front of the camera).
   double u_min = k.width, u_max = -1.0, v_min = k.height, v_max = -1.0;
-  for (const double x : {nosing_x - kFrontBand * run, nosing_x + riser_offset, nosing_x + run}) {
+  // The refinement may move the nosing by up to kSearchRuns; the floor and landing bands lie
+  // beyond that.
+  const double reach = (kBand + kSearchRuns) * run;
+  for (const double x : {nosing_x - reach, nosing_x + riser_offset, nosing_x + run + reach}) {
     for (const double z : {height, height - rise}) {
       for (const double y : {y_low, y_high}) {
         const Eigen::Vector3d p = camera_from_stair * Eigen::Vector3d(x, y, z);
@@ -190,68 +211,32 @@ void FlightExtender::sampleRays(const FlightExtensionInput& input,
   }
 }
 
-int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& estimate) {
-  if (!estimate.detected || estimate.steps.size() < 2 ||
-      estimate.direction == StairDirection::kUnknown || !std::isfinite(estimate.mean_rise) ||
-      !std::isfinite(estimate.mean_run) || estimate.mean_rise <= 0.0 || estimate.mean_run <= 0.0 ||
-      !input.intrinsics.valid() || input.depth == nullptr || input.depth->empty()) {
-    return 0;
-  }
-  const double sign = estimate.direction == StairDirection::kAscending ? 1.0 : -1.0;
-  const double rise = estimate.mean_rise;
-  const double run = estimate.mean_run;
-  const Eigen::Isometry3d stair_from_target = estimate.stair_pose.inverse();
-  const Eigen::Isometry3d camera_from_stair =
-      input.target_from_camera.inverse() * estimate.stair_pose;
-  const Eigen::Vector3d camera = stair_from_target * input.target_from_camera.translation();
-  camera_ = camera.cast<float>();
+FlightExtender::Support FlightExtender::bandSupport(double height, double x_min, double x_max,
+                                                    const Flight& flight) const {
+  return treadSupport(height, x_min, x_max, flight.y_min, flight.y_max, flight.rise, Edges(),
+                      nullptr, nullptr);
+}
 
-  // Where the risers stand behind their nosings (the overhang), from the flight's own.
-  std::vector<float> offsets;
-  for (const StairStepEstimate& step : estimate.steps) {
-    if (!step.has_riser || !std::isfinite(step.rise)) continue;
-    const double y = stair_from_target.linear().row(1).dot(step.nosingCentre()) +
-                     stair_from_target.translation().y();
-    const double x =
-        riserX(step.riser_plane, estimate.stair_pose, y, step.height - 0.5 * step.rise);
-    if (std::isfinite(x)) offsets.push_back(static_cast<float>(x - step.nosing_x));
-  }
-  const double riser_offset =
-      offsets.empty() ? 0.0 : std::clamp(medianOf(offsets), 0.0, kMaxRiserOffset);
-
-  // Sideways the flight spans its steps' nosings (one step's mask may stop short of the stair's
-  // side).
-  const StairStepEstimate& last = estimate.steps.back();
-  double y_low = std::numeric_limits<double>::infinity();
-  double y_high = -std::numeric_limits<double>::infinity();
-  for (const StairStepEstimate& step : estimate.steps) {
-    for (const Eigen::Vector3d& end : {step.nosing_start, step.nosing_end}) {
-      const double y = (stair_from_target * end).y();
-      if (!std::isfinite(y)) continue;
-      y_low = std::min(y_low, y);
-      y_high = std::max(y_high, y);
-    }
-  }
-  if (!std::isfinite(y_low) || !std::isfinite(y_high) || y_high - y_low < kMinWidth) {
-    return 0;
-  }
-
+int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& flight, double climb,
+                              bool at_back, StairEstimate& estimate) {
+  const double rise = flight.rise, run = flight.run;
+  const double min_share = params_.min_on_plane_share;
   int added = 0;
-  double previous_x = last.nosing_x, previous_z = last.height;
-  bool previous_height_measured = true, previous_nosing_measured = true;
+  bool joined_height_measured = true, joined_nosing_measured = true;
   while (added < params_.max_added_steps) {
-    double nosing_x = previous_x + sign * run;
-    double height = previous_z + sign * rise;
+    StairStepEstimate& joined = at_back ? estimate.steps.back() : estimate.steps.front();
+    double nosing_x = joined.nosing_x + climb * run;
+    double height = joined.height + climb * rise;
     int in_view = 0;
     for (int s = 0; s < kNosingSamples; ++s) {
-      const double y = y_low + s / (kNosingSamples - 1.0) * (y_high - y_low);
-      in_view +=
-          projects(input.intrinsics, camera_from_stair * Eigen::Vector3d(nosing_x, y, height));
+      const double y = flight.y_low + s / (kNosingSamples - 1.0) * (flight.y_high - flight.y_low);
+      in_view += projects(input.intrinsics,
+                          flight.camera_from_stair * Eigen::Vector3d(nosing_x, y, height));
     }
     if (in_view == 0) break;
 
-    sampleRays(input, camera_from_stair, nosing_x, height, rise, run, riser_offset, y_low, y_high);
-    const double y_min = y_low + kLateralMargin, y_max = y_high - kLateralMargin;
+    sampleRays(input, flight.camera_from_stair, nosing_x, height, rise, run, flight.riser_offset,
+               flight.y_low, flight.y_high);
     const double min_points = params_.min_surface_pixels / point_weight_;
     // The prediction carries the flight's errors (a rise off by 1 cm is 5 cm after five steps):
     // first move it to what the depth shows. The tread's height is its points' median and its
@@ -261,35 +246,61 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
     tread_fronts_.clear();
     const Support wide_tread =
         treadSupport(height, nosing_x - kSearchRuns * run, nosing_x + (1.0 - kEndMargin) * run,
-                     y_min, y_max, rise, &tread_heights_, &tread_fronts_);
+                     flight.y_min, flight.y_max, rise, Edges(), &tread_heights_, &tread_fronts_);
     if (wide_tread.on_plane >= min_points) {
       height = medianOf(tread_heights_);
       nosing_x = quantileOf(tread_fronts_, kFrontQuantile);
     }
     riser_positions_.clear();
     const Support near_riser =
-        riserSupport(nosing_x + riser_offset, height - (1.0 - kEndMargin) * rise,
-                     height - kEndMargin * rise, y_min, y_max, run, &riser_positions_);
-    if (near_riser.on_plane >= min_points) nosing_x = medianOf(riser_positions_) - riser_offset;
+        riserSupport(nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
+                     height - kEndMargin * rise, flight.y_min, flight.y_max, run,
+                     Edges{height - rise, height}, &riser_positions_);
+    if (near_riser.on_plane >= min_points) {
+      nosing_x = medianOf(riser_positions_) - flight.riser_offset;
+    }
+
     tread_heights_.clear();
     riser_positions_.clear();
+    // The surfaces meeting the tread at its edges are its own riser and the next one up, the
+    // riser's the tread below and its own: alternatives only where they face the camera
+    // (risers downstairs, treads up).
+    const auto facing = [](bool seen, double value) { return seen ? value : kNotEstimated; };
+    const double riser_x = nosing_x + flight.riser_offset;
+    // Points within a sixth of the run (rise) of those planes, or their depth noise, could be
+    // either surface's.
+    const double band_x = kEdgeBand * run, band_z = kEdgeBand * rise;
+    const Edges riser_planes{facing(camera_.x() < riser_x, riser_x),
+                             facing(camera_.x() < riser_x + run, riser_x + run), band_x};
+    const Edges tread_planes{facing(camera_.z() > height - rise, height - rise),
+                             facing(camera_.z() > height, height), band_z};
     const Support tread_support =
         treadSupport(height, nosing_x + kEndMargin * run, nosing_x + (1.0 - kEndMargin) * run,
-                     y_min, y_max, rise, &tread_heights_, nullptr);
-    const double riser_x = nosing_x + riser_offset;
+                     flight.y_min, flight.y_max, rise, riser_planes, &tread_heights_, nullptr);
     const Support riser_support =
-        riserSupport(riser_x, height - (1.0 - kEndMargin) * rise, height - kEndMargin * rise, y_min,
-                     y_max, run, &riser_positions_);
+        riserSupport(nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
+                     height - kEndMargin * rise, flight.y_min, flight.y_max, run, tread_planes,
+                     &riser_positions_);
+    // Enough pixels reach the surface, most of those end on it, and most of those could not
+    // lie on the surfaces meeting it at its edges instead (a "riser" below the floor is only
+    // the floor's points at the corner).
     const auto supported = [&](const Support& s) {
-      return s.candidates >= min_points && s.on_plane >= params_.min_on_plane_share * s.candidates;
+      return s.candidates >= min_points && s.on_plane >= min_share * s.candidates &&
+             s.ambiguous <= kMaxAmbiguousShare * s.on_plane;
     };
     const bool tread = supported(tread_support);
     const bool riser = supported(riser_support);
-    if (std::getenv("EXT_DEBUG")) std::fprintf(stderr, "ext: k %d x %.2f z %.2f (pred %.2f %.2f) rays %zu tread %d/%d wide %d riser %d/%d near %d min %.0f cam %.2f %.2f %.2f\n", added, nosing_x, height, previous_x + sign * run, previous_z + sign * rise, rays_.size(), tread_support.on_plane, tread_support.candidates, wide_tread.on_plane, riser_support.on_plane, riser_support.candidates, near_riser.on_plane, min_points, camera_.x(), camera_.y(), camera_.z());
+    if (std::getenv("EXT_DEBUG"))
+      std::fprintf(stderr,
+                   "ext %s climb %.0f: x %.2f z %.2f (joined %.2f %.2f) tread %d/%d riser %d/%d "
+                   "min %.0f cam %.2f %.2f %.2f\n",
+                   at_back ? "back" : "front", climb, nosing_x, height, joined.nosing_x,
+                   joined.height, tread_support.on_plane, tread_support.candidates,
+                   riser_support.on_plane, riser_support.candidates, min_points, camera_.x(),
+                   camera_.y(), camera_.z());
     if (!tread && !riser) break;
 
     StairStepEstimate step;
-    step.index = static_cast<int>(estimate.steps.size());
     step.height = height;
     step.nosing_x = nosing_x;
     double height_stddev = kNotEstimated, nosing_stddev = kNotEstimated;
@@ -300,24 +311,31 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
     if (riser) {
       const double position = medianOf(riser_positions_);
       nosing_stddev = medianStddev(riser_positions_, position);
-      step.nosing_x = position - riser_offset;
+      step.nosing_x = position - flight.riser_offset;
     }
-    // A tread seen without its riser is the floor or a landing where its plane goes on in
-    // front of the nosing: at a real nosing the rays there pass the plane and meet the step
-    // below, a rise lower.
+    // A tread seen without its riser is a step only where the depth shows its nosing: in front
+    // of it the rays pass the plane and meet the step below (the floor goes on, and where that
+    // band is out of view nothing shows a nosing); and a landing goes on behind its back edge,
+    // where a real tread ends at the next riser up.
     if (tread && !riser) {
-      const Support front = treadSupport(step.height, step.nosing_x - kFrontBand * run,
-                                         step.nosing_x - kFrontGap, y_min, y_max, rise, nullptr,
-                                         nullptr);
-      if (front.candidates * point_weight_ >= kMinFrontPixels &&
-          front.on_plane >= kFrontContinuesShare * front.candidates) {
-        break;
-      }
+      const Support front =
+          bandSupport(step.height, step.nosing_x - kBand * run, step.nosing_x - kBandGap, flight);
+      const Support behind = bandSupport(step.height, step.nosing_x + run + kBandGap,
+                                         step.nosing_x + (1.0 + kBand) * run, flight);
+      const auto seen = [&](const Support& band) {
+        return band.candidates * point_weight_ >= kMinBandPixels;
+      };
+      const auto continues = [&](const Support& band) {
+        return band.on_plane >= kBandContinuesShare * band.candidates;
+      };
+      if (!seen(front) || continues(front) || (seen(behind) && continues(behind))) break;
     }
     const Eigen::Vector3d up = estimate.up();
     const Eigen::Vector3d downstairs = -estimate.climbDirection();
-    step.nosing_start = estimate.stair_pose * Eigen::Vector3d(step.nosing_x, y_low, step.height);
-    step.nosing_end = estimate.stair_pose * Eigen::Vector3d(step.nosing_x, y_high, step.height);
+    step.nosing_start =
+        estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_low, step.height);
+    step.nosing_end =
+        estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_high, step.height);
     if (tread) {
       step.has_tread = true;
       step.tread_plane = Plane{up, -up.dot(step.nosing_start)};
@@ -327,36 +345,101 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
     if (riser) {
       step.has_riser = true;
       const Eigen::Vector3d on_riser =
-          estimate.stair_pose * Eigen::Vector3d(step.nosing_x + riser_offset, y_low, step.height);
+          estimate.stair_pose *
+          Eigen::Vector3d(step.nosing_x + flight.riser_offset, flight.y_low, step.height);
       step.riser_plane = Plane{downstairs, -downstairs.dot(on_riser)};
       step.riser_point_count = static_cast<int>(riser_support.on_plane * point_weight_);
       estimate.riser_point_count += step.riser_point_count;
     }
 
-    // The rise and run between the new step and the one it joins, where both were measured
-    // (walking order: a rise belongs to the upper step of the pair, a run to the lower).
-    StairStepEstimate& joined = estimate.steps.back();
-    const bool height_pair = tread && previous_height_measured;
-    const bool nosing_pair = riser && previous_nosing_measured;
-    StairStepEstimate& upper = sign > 0 ? step : joined;
-    StairStepEstimate& lower = sign > 0 ? joined : step;
-    if (height_pair && !std::isfinite(upper.rise)) {
+    // The rise and run between the new step and the one it joins, where both were measured (a
+    // rise belongs to the upper step of the pair, a run to the lower, as in the estimator).
+    StairStepEstimate& upper = climb > 0 ? step : joined;
+    StairStepEstimate& lower = climb > 0 ? joined : step;
+    if (tread && joined_height_measured && !std::isfinite(upper.rise)) {
       upper.rise = upper.height - lower.height;
       upper.rise_stddev = std::hypot(height_stddev, kMinStddev);
     }
-    if (nosing_pair && !std::isfinite(lower.run)) {
+    if (riser && joined_nosing_measured && !std::isfinite(lower.run)) {
       lower.run = upper.nosing_x - lower.nosing_x;
       lower.run_stddev = std::hypot(nosing_stddev, kMinStddev);
     }
-    estimate.steps.push_back(step);
-    previous_x = step.nosing_x;
-    previous_z = step.height;
-    previous_height_measured = tread;
-    previous_nosing_measured = riser;
+    if (at_back) {
+      estimate.steps.push_back(step);
+    } else {
+      estimate.steps.insert(estimate.steps.begin(), step);
+    }
+    joined_height_measured = tread;
+    joined_nosing_measured = riser;
     ++added;
   }
-  estimate.step_count = static_cast<int>(estimate.steps.size());
   return added;
+}
+
+int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& estimate) {
+  if (!estimate.detected || estimate.steps.size() < 2 ||
+      estimate.direction == StairDirection::kUnknown || !std::isfinite(estimate.mean_rise) ||
+      !std::isfinite(estimate.mean_run) || estimate.mean_rise <= 0.0 || estimate.mean_run <= 0.0 ||
+      !input.intrinsics.valid() || input.depth == nullptr || input.depth->empty()) {
+    return 0;
+  }
+  Flight flight;
+  flight.rise = estimate.mean_rise;
+  flight.run = estimate.mean_run;
+  const Eigen::Isometry3d stair_from_target = estimate.stair_pose.inverse();
+  flight.camera_from_stair = input.target_from_camera.inverse() * estimate.stair_pose;
+  camera_ = (stair_from_target * input.target_from_camera.translation()).cast<float>();
+
+  // Where the risers stand behind their nosings (the overhang), from the flight's own.
+  std::vector<float> offsets;
+  for (const StairStepEstimate& step : estimate.steps) {
+    if (!step.has_riser || !std::isfinite(step.rise)) continue;
+    const double y = (stair_from_target * step.nosingCentre()).y();
+    const double x =
+        riserX(step.riser_plane, estimate.stair_pose, y, step.height - 0.5 * step.rise);
+    if (std::isfinite(x)) offsets.push_back(static_cast<float>(x - step.nosing_x));
+  }
+  flight.riser_offset = offsets.empty() ? 0.0 : std::clamp(medianOf(offsets), 0.0, kMaxRiserOffset);
+
+  // Sideways the flight spans its steps' nosings (one step's mask may stop short of the stair's
+  // side).
+  flight.y_low = std::numeric_limits<double>::infinity();
+  flight.y_high = -std::numeric_limits<double>::infinity();
+  for (const StairStepEstimate& step : estimate.steps) {
+    for (const Eigen::Vector3d& end : {step.nosing_start, step.nosing_end}) {
+      const double y = (stair_from_target * end).y();
+      if (!std::isfinite(y)) continue;
+      flight.y_low = std::min(flight.y_low, y);
+      flight.y_high = std::max(flight.y_high, y);
+    }
+  }
+  if (!(flight.y_high - flight.y_low >= kMinWidth)) return 0;
+  flight.y_min = flight.y_low + kLateralMargin;
+  flight.y_max = flight.y_high - kLateralMargin;
+
+  // The far end first (up an ascending flight, down a descending one), then the near end.
+  const double far_climb = estimate.direction == StairDirection::kAscending ? 1.0 : -1.0;
+  const int added_back = extendEnd(input, flight, far_climb, true, estimate);
+  const int added_front =
+      std::getenv("NO_FRONT") ? 0 : extendEnd(input, flight, -far_climb, false, estimate);
+  if (added_front > 0) {
+    // The stair frame's origin moves to the new first nosing's centre.
+    const StairStepEstimate first = estimate.steps.front();
+    const Eigen::Vector3d origin(first.nosing_x, 0.5 * (flight.y_low + flight.y_high),
+                                 first.height);
+    for (StairStepEstimate& step : estimate.steps) {
+      step.height -= first.height;
+      step.nosing_x -= first.nosing_x;
+    }
+    estimate.stair_pose.translation() = estimate.stair_pose * origin;
+    estimate.distance_to_first_step =
+        std::abs(estimate.climbDirection().dot(estimate.stair_pose.translation()));
+  }
+  for (std::size_t i = 0; i < estimate.steps.size(); ++i) {
+    estimate.steps[i].index = static_cast<int>(i);
+  }
+  estimate.step_count = static_cast<int>(estimate.steps.size());
+  return added_back + added_front;
 }
 
 }  // namespace stairnet

@@ -16,7 +16,7 @@ struct FlightExtensionParams {
   // predicted tread or riser, and this share of the pixels whose rays cross that surface's
   // extent do.
   int min_surface_pixels = 400;
-  double min_on_plane_share = 0.6;
+  double min_on_plane_share = 0.5;
   // A surface's depth must tell it from the next step's: the two lie at least this many depth
   // tolerances apart along the ray, or the pixel is no evidence either way.
   double min_separation_tolerances = 1.0;
@@ -55,26 +55,50 @@ class FlightExtender {
   void setParams(const FlightExtensionParams& params) { params_ = params; }
 
  private:
+  // The flight's shape and where it is seen from, for one frame (stair frame).
+  struct Flight {
+    double rise = 0.0, run = 0.0;
+    // How far a riser's plane lies behind its nosing (the overhang).
+    double riser_offset = 0.0;
+    // Sideways extent of the nosings, and the part of it where evidence is taken.
+    double y_low = 0.0, y_high = 0.0, y_min = 0.0, y_max = 0.0;
+    Eigen::Isometry3d camera_from_stair = Eigen::Isometry3d::Identity();
+  };
+  // Adds steps one rise and run at a time (climb +1: up the stair, -1: down) to the back or the
+  // front of estimate.steps while the depth shows them; returns how many.
+  int extendEnd(const FlightExtensionInput& input, const Flight& flight, double climb, bool at_back,
+                StairEstimate& estimate);
   // Rays whose measured point lies on a predicted surface patch, of those that reach it
   // (not stopped in front of it by an occluder).
   struct Support {
     int candidates = 0;
     int on_plane = 0;
+    // On-plane points that also lie on a surface meeting the patch at an edge.
+    int ambiguous = 0;
   };
+  // The pixels reaching the horizontal band z = height, x in (x_min, x_max), across the flight.
+  Support bandSupport(double height, double x_min, double x_max, const Flight& flight) const;
   // The depth pixels of the predicted step's image box as rays (stair frame) into rays_.
   void sampleRays(const FlightExtensionInput& input, const Eigen::Isometry3d& camera_from_stair,
                   double nosing_x, double height, double rise, double run, double riser_offset,
                   double y_low, double y_high);
+  // The planes of the perpendicular surfaces that meet a patch at its two edges (x of risers for
+  // a tread, z of treads for a riser); NaN: none. Points on them are no evidence.
+  struct Edges {
+    double low = kNotEstimated, high = kNotEstimated;
+    // Points this close to a plane (metres, or closer than their depth noise) lie on it.
+    double band = 0.0;
+  };
   // A horizontal patch at `height` (x, y within the limits), the surface one `separation` lower
   // its alternative; the on-plane points' heights go to `heights`, their x on the plane to
   // `fronts`.
   Support treadSupport(double height, double x_min, double x_max, double y_min, double y_max,
-                       double separation, std::vector<float>* heights,
+                       double separation, const Edges& risers, std::vector<float>* heights,
                        std::vector<float>* fronts) const;
   // A vertical patch at x = `position` facing downstairs, the surface one `separation` farther
   // its alternative; the on-plane points' x go to `positions`.
   Support riserSupport(double position, double z_min, double z_max, double y_min, double y_max,
-                       double separation, std::vector<float>* positions) const;
+                       double separation, const Edges& treads, std::vector<float>* positions) const;
 
   FlightExtensionParams params_;
   // Per predicted step: its image box's depth pixels as rays from the camera in the stair

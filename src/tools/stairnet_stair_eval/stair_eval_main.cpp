@@ -40,6 +40,7 @@ struct Options {
   std::string json;
   int stride = 1;
   bool gt_lines = false;
+  bool extend_flight = true;
   bool verbose = false;
   int only = -1;  // evaluate just this scene index, printing every step
 };
@@ -47,12 +48,14 @@ struct Options {
 void usage() {
   std::cerr
       << "usage: stairnet_stair_eval [--scenes N] [--seed S] [--model FILE.onnx] [--device D]\n"
-         "                           [--stride K] [--gt-lines] [--json OUT] [--verbose]\n"
+         "                           [--stride K] [--gt-lines] [--no-extension] [--json OUT]\n"
+         "                           [--verbose]\n"
          "  --scenes N   generated scenes (default 200)\n"
          "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
          "  --model F    also evaluate the network's masks and lines (skipped if F is absent)\n"
          "  --stride K   cloud pixel stride (default 1)\n"
          "  --gt-lines   give the ground-truth nosing lines to the geometry in the mask run\n"
+         "  --no-extension  without the flight extension (StairModelParams::extend_flight)\n"
          "  --json OUT   write the rows as JSON\n";
 }
 
@@ -78,6 +81,8 @@ Options parse(int argc, char** argv) {
       o.stride = std::stoi(value());
     } else if (arg == "--gt-lines") {
       o.gt_lines = true;
+    } else if (arg == "--no-extension") {
+      o.extend_flight = false;
     } else if (arg == "--verbose") {
       o.verbose = true;
     } else if (arg == "--only") {
@@ -426,7 +431,9 @@ int run(const Options& options) {
   cloud_params.stride = options.stride;
   cloud_params.with_color = false;
   const SurfaceCloudBuilder cloud_builder(cloud_params);
-  StairModelEstimator estimator;
+  StairModelParams model_params;
+  model_params.extend_flight = options.extend_flight;
+  StairModelEstimator estimator(model_params);
   const int min_pixels = estimator.params().min_surface_pixels;
 
   std::unique_ptr<Pipeline> pipeline;
