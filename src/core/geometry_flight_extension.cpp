@@ -259,6 +259,8 @@ int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& f
     if (near_riser.on_plane >= min_points) {
       nosing_x = medianOf(riser_positions_) - flight.riser_offset;
     }
+    // The final patches lie within these: without enough points here there is no step.
+    if (wide_tread.on_plane < min_points && near_riser.on_plane < min_points) break;
 
     tread_heights_.clear();
     riser_positions_.clear();
@@ -285,7 +287,7 @@ int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& f
     // lie on the surfaces meeting it at its edges instead (a "riser" below the floor is only
     // the floor's points at the corner).
     const auto supported = [&](const Support& s) {
-      return s.candidates >= min_points && s.on_plane >= min_share * s.candidates &&
+      return s.on_plane >= min_points && s.on_plane >= min_share * s.candidates &&
              s.ambiguous <= kMaxAmbiguousShare * s.on_plane;
     };
     const bool tread = supported(tread_support);
