@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "generated_scene.hpp"
 #include "stairnet/geometry/flight_extension.hpp"
 #include "stairnet/geometry/stair_model.hpp"
 #include "stairnet/surface_cloud.hpp"
@@ -21,28 +22,16 @@ namespace {
 
 // Scene `index` of the evaluator's default scene set (--seed 1) with its estimate.
 struct Scene {
-  synth::SyntheticFrame frame;
-  PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
+  test::GeneratedScene scene;
+  const synth::SyntheticFrame& frame = scene.frame;
   int visible = 0;
   StairEstimate estimate;
 
-  Scene(int index, bool extend_flight) {
-    synth::FrameGenerator generator;
-    generator.generate(synth::deriveSeed(1, static_cast<std::uint64_t>(index)), intrinsics, frame);
-    CloudParams cloud_params;
-    cloud_params.with_color = false;
-    SurfaceClouds clouds;
-    SurfaceCloudBuilder(cloud_params)
-        .build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR, clouds);
-    StairObservation observation;
-    observation.clouds = &clouds;
-    observation.intrinsics = intrinsics;
-    observation.target_from_camera = frame.world_from_camera;
-    observation.depth = &frame.depth_mm;
+  Scene(int index, bool extend_flight) : scene(index) {
     StairModelParams params;
     params.extend_flight = extend_flight;
     StairModelEstimator estimator(params);
-    estimator.estimate(observation, estimate);
+    estimator.estimate(scene.observation(true), estimate);
     visible =
         static_cast<int>(synth::visibleSteps(frame, estimator.params().min_surface_pixels).size());
   }
@@ -50,7 +39,7 @@ struct Scene {
   FlightExtensionInput input() const {
     FlightExtensionInput in;
     in.depth = &frame.depth_mm;
-    in.intrinsics = intrinsics;
+    in.intrinsics = scene.intrinsics;
     in.target_from_camera = frame.world_from_camera;
     return in;
   }

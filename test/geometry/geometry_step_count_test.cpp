@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "generated_scene.hpp"
 #include "stairnet/geometry/stair_model.hpp"
 #include "stairnet/surface_cloud.hpp"
 #include "stairnet/synth/frame_generator.hpp"
@@ -27,21 +28,11 @@ struct Counted {
 // Scene `index` of the evaluator's default scene set (--seed 1); with_lines: the frame's
 // ground-truth stair lines go with it (what a perfect network would give).
 Counted countScene(int index, bool with_lines = false) {
-  const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
-  synth::FrameGenerator generator;
-  synth::SyntheticFrame frame;
-  generator.generate(synth::deriveSeed(1, static_cast<std::uint64_t>(index)), intrinsics, frame);
-  CloudParams cloud_params;
-  cloud_params.with_color = false;
-  SurfaceClouds clouds;
-  SurfaceCloudBuilder(cloud_params)
-      .build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR, clouds);
+  const test::GeneratedScene scene(index);
+  const synth::SyntheticFrame& frame = scene.frame;
   const std::vector<StairLine> lines = synth::asStairLines(frame.lines);
-  StairObservation observation;
-  observation.clouds = &clouds;
+  StairObservation observation = scene.observation(false);
   observation.lines = with_lines ? &lines : nullptr;
-  observation.intrinsics = intrinsics;
-  observation.target_from_camera = frame.world_from_camera;
   StairModelEstimator estimator;
   Counted counted;
   estimator.estimate(observation, counted.estimate);
