@@ -51,7 +51,8 @@ def test_ground_truth_masks_within_loose_bounds(rows):
     assert r["rise_error_m"]["p95"] <= 0.030
     assert r["run_error_m"]["p95"] <= 0.030
     assert share(r, "detected_multi_step", "multi_step_frames") >= 0.9
-    assert share(r, "step_count_exact", "multi_step_frames") >= 0.75
+    # 96.7 % here (86.7 % without the flight extension).
+    assert share(r, "step_count_exact", "multi_step_frames") >= 0.9
     assert share(r, "direction_right", "detected") >= 0.95
 
 
@@ -62,5 +63,6 @@ def test_demo_model_within_loose_bounds(rows):
     assert r["rise_error_m"]["median"] <= 0.025
     assert r["run_error_m"]["median"] <= 0.025
     assert share(r, "detected_multi_step", "multi_step_frames") >= 0.8
-    assert share(r, "step_count_exact", "multi_step_frames") >= 0.5
+    # 90.0 % here (73.3 % without the flight extension).
+    assert share(r, "step_count_exact", "multi_step_frames") >= 0.8
     assert share(r, "direction_right", "detected") >= 0.9
