@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "stairnet/depth_pixel.hpp"
@@ -41,6 +39,8 @@ constexpr double kMinStddev = 0.002;
 constexpr double kMaxAmbiguousShare = 0.5;
 constexpr double kEdgeBand = 0.15;
 
+// Rank trunc(q (n - 1)), the lower middle for an even count; robust_statistics' quantile() takes
+// rank floor(q n), which moves the extension's results (one frame of make eval's 144).
 double quantileOf(std::vector<float>& values, double quantile) {
   const auto at = values.begin() + static_cast<std::ptrdiff_t>(quantile * (values.size() - 1));
   std::nth_element(values.begin(), at, values.end());
@@ -57,12 +57,10 @@ double medianStddev(std::vector<float>& values, double median) {
   return std::max(kMinStddev, 1.2533 * sigma / std::sqrt(static_cast<double>(values.size())));
 }
 
-// x of a riser plane (target frame) in the stair frame at (y, z).
-double riserX(const Plane& riser_target, const Eigen::Isometry3d& stair_pose, double y, double z) {
-  const Eigen::Vector3d normal = stair_pose.linear().transpose() * riser_target.normal;
-  const double offset = riser_target.offset + riser_target.normal.dot(stair_pose.translation());
-  if (std::abs(normal.x()) < 1e-6) return kNotEstimated;
-  return -(normal.y() * y + normal.z() * z + offset) / normal.x();
+// x of a riser plane (stair frame) at (y, z).
+double riserX(const Plane& riser, double y, double z) {
+  if (std::abs(riser.normal.x()) < 1e-6) return kNotEstimated;
+  return -(riser.normal.y() * y + riser.normal.z() * z + riser.offset) / riser.normal.x();
 }
 
 bool projects(const PinholeIntrinsics& k, const Eigen::Vector3d& camera_point) {
@@ -76,86 +74,73 @@ bool projects(const PinholeIntrinsics& k, const Eigen::Vector3d& camera_point) {
 
 FlightExtender::FlightExtender(FlightExtensionParams params) : params_(params) {}
 
-FlightExtender::Support FlightExtender::treadSupport(double height, double x_min, double x_max,
+// The patch: coordinate kNormal = position, inside (along_min, along_max) along kAlong and
+// (y_min, y_max) sideways, seen from the side `facing` (+1: the camera's coordinate kNormal is
+// larger). Its alternative surface lies `separation` farther along kNormal.
+template <int kNormal, int kAlong>
+FlightExtender::Support FlightExtender::patchSupport(double position, double facing,
+                                                     double along_min, double along_max,
                                                      double y_min, double y_max, double separation,
-                                                     const Edges& risers,
-                                                     std::vector<float>* heights,
-                                                     std::vector<float>* fronts) const {
+                                                     const Edges& edges,
+                                                     std::vector<float>* positions,
+                                                     std::vector<float>* along_hits) const {
   Support support;
-  // Seen only from above.
-  if (!(camera_.z() > height + kMinViewDistance)) return support;
-  const auto z = static_cast<float>(height);
-  const auto x_lo = static_cast<float>(x_min), x_hi = static_cast<float>(x_max);
+  if (!(facing * (camera_[kNormal] - position) > kMinViewDistance)) return support;
+  const auto plane = static_cast<float>(position);
+  const auto side = static_cast<float>(facing);
+  const auto along_lo = static_cast<float>(along_min), along_hi = static_cast<float>(along_max);
   const auto y_lo = static_cast<float>(y_min), y_hi = static_cast<float>(y_max);
   const auto apart = static_cast<float>(separation / params_.min_separation_tolerances);
   for (const Eigen::Vector3f& ray : rays_) {
-    if (!(ray.z() < 0.0f)) continue;
+    // Towards the plane from the camera's side.
+    if (!(side * ray[kNormal] < 0.0f)) continue;
     // The ray meets the plane at t (in units of the ray; 1 = the measured point).
-    const float t = (z - camera_.z()) / ray.z();
-    const float x = camera_.x() + t * ray.x();
+    const float t = (plane - camera_[kNormal]) / ray[kNormal];
+    const float along = camera_[kAlong] + t * ray[kAlong];
     const float y = camera_.y() + t * ray.y();
-    if (!(x > x_lo && x < x_hi && y > y_lo && y < y_hi)) continue;
+    if (!(along > along_lo && along < along_hi && y > y_lo && y < y_hi)) continue;
     const float range2 = ray.squaredNorm();
     const float range = std::sqrt(range2);
     const auto tolerance = static_cast<float>(planeTolerance(range2));
     const float residual = (t - 1.0f) * range;
     // In front of the plane: an occluder (the step above hides a tread's back), no evidence.
-    // Where the other surface lies within the depth noise along the ray (surface one rise lower
-    // at rise / |cos| farther), the pixel cannot tell them apart.
-    if (residual > tolerance || apart * range < tolerance * -ray.z()) continue;
+    // Where the alternative (the tread one rise lower, the riser one run farther: separation /
+    // |cos| along the ray) lies within the depth noise, the pixel cannot tell them apart.
+    if (residual > tolerance || apart * range < tolerance * std::abs(ray[kNormal])) continue;
     ++support.candidates;
     if (residual >= -tolerance) {
       ++support.on_plane;
-      // A point within the depth noise of a riser's plane at the tread's edge lies on both.
-      const float point_x = camera_.x() + ray.x();
-      const float noise_x =
-          std::max(static_cast<float>(risers.band), tolerance * std::abs(ray.x()) / range);
-      support.ambiguous += std::abs(point_x - static_cast<float>(risers.low)) <= noise_x ||
-                           std::abs(point_x - static_cast<float>(risers.high)) <= noise_x;
-      if (heights != nullptr) heights->push_back(camera_.z() + ray.z());
-      if (fronts != nullptr) fronts->push_back(x);
+      // A point within the depth noise of a plane meeting the patch at an edge lies on both
+      // (the floor in front of a riser meets it at its bottom).
+      const float point_along = camera_[kAlong] + ray[kAlong];
+      const float noise =
+          std::max(static_cast<float>(edges.band), tolerance * std::abs(ray[kAlong]) / range);
+      support.ambiguous += std::abs(point_along - static_cast<float>(edges.low)) <= noise ||
+                           std::abs(point_along - static_cast<float>(edges.high)) <= noise;
+      if (positions != nullptr) positions->push_back(camera_[kNormal] + ray[kNormal]);
+      if (along_hits != nullptr) along_hits->push_back(along);
     }
   }
   return support;
+}
+
+FlightExtender::Support FlightExtender::treadSupport(double height, double x_min, double x_max,
+                                                     double y_min, double y_max, double separation,
+                                                     const Edges& risers,
+                                                     std::vector<float>* heights,
+                                                     std::vector<float>* fronts) const {
+  // Seen from above.
+  return patchSupport<2, 0>(height, 1.0, x_min, x_max, y_min, y_max, separation, risers, heights,
+                            fronts);
 }
 
 FlightExtender::Support FlightExtender::riserSupport(double position, double z_min, double z_max,
                                                      double y_min, double y_max, double separation,
                                                      const Edges& treads,
                                                      std::vector<float>* positions) const {
-  Support support;
-  // Seen only from its downstairs side.
-  if (!(camera_.x() < position - kMinViewDistance)) return support;
-  const auto x = static_cast<float>(position);
-  const auto z_lo = static_cast<float>(z_min), z_hi = static_cast<float>(z_max);
-  const auto y_lo = static_cast<float>(y_min), y_hi = static_cast<float>(y_max);
-  const auto apart = static_cast<float>(separation / params_.min_separation_tolerances);
-  for (const Eigen::Vector3f& ray : rays_) {
-    if (!(ray.x() > 0.0f)) continue;
-    const float t = (x - camera_.x()) / ray.x();
-    const float z = camera_.z() + t * ray.z();
-    const float y = camera_.y() + t * ray.y();
-    if (!(z > z_lo && z < z_hi && y > y_lo && y < y_hi)) continue;
-    const float range2 = ray.squaredNorm();
-    const float range = std::sqrt(range2);
-    const auto tolerance = static_cast<float>(planeTolerance(range2));
-    const float residual = (t - 1.0f) * range;
-    // The next riser lies a run farther: run / |cos| along the ray.
-    if (residual > tolerance || apart * range < tolerance * ray.x()) continue;
-    ++support.candidates;
-    if (residual >= -tolerance) {
-      ++support.on_plane;
-      // A point within the depth noise of a tread's plane at the riser's edge lies on both (the
-      // floor in front of a riser meets it at its bottom).
-      const float point_z = camera_.z() + ray.z();
-      const float noise_z =
-          std::max(static_cast<float>(treads.band), tolerance * std::abs(ray.z()) / range);
-      support.ambiguous += std::abs(point_z - static_cast<float>(treads.low)) <= noise_z ||
-                           std::abs(point_z - static_cast<float>(treads.high)) <= noise_z;
-      if (positions != nullptr) positions->push_back(camera_.x() + ray.x());
-    }
-  }
-  return support;
+  // Seen from its downstairs side.
+  return patchSupport<0, 2>(position, -1.0, z_min, z_max, y_min, y_max, separation, treads,
+                            positions, nullptr);
 }
 
 void FlightExtender::sampleRays(const FlightExtensionInput& input,
@@ -292,14 +277,6 @@ int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& f
     };
     const bool tread = supported(tread_support);
     const bool riser = supported(riser_support);
-    if (std::getenv("EXT_DEBUG"))
-      std::fprintf(stderr,
-                   "ext %s climb %.0f: x %.2f z %.2f (joined %.2f %.2f) tread %d/%d riser %d/%d "
-                   "min %.0f cam %.2f %.2f %.2f\n",
-                   at_back ? "back" : "front", climb, nosing_x, height, joined.nosing_x,
-                   joined.height, tread_support.on_plane, tread_support.candidates,
-                   riser_support.on_plane, riser_support.candidates, min_points, camera_.x(),
-                   camera_.y(), camera_.z());
     if (!tread && !riser) break;
 
     StairStepEstimate step;
@@ -398,7 +375,7 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
     if (!step.has_riser || !std::isfinite(step.rise)) continue;
     const double y = (stair_from_target * step.nosingCentre()).y();
     const double x =
-        riserX(step.riser_plane, estimate.stair_pose, y, step.height - 0.5 * step.rise);
+        riserX(step.riser_plane.transformed(stair_from_target), y, step.height - 0.5 * step.rise);
     if (std::isfinite(x)) offsets.push_back(static_cast<float>(x - step.nosing_x));
   }
   flight.riser_offset = offsets.empty() ? 0.0 : std::clamp(medianOf(offsets), 0.0, kMaxRiserOffset);
@@ -422,8 +399,7 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
   // The far end first (up an ascending flight, down a descending one), then the near end.
   const double far_climb = estimate.direction == StairDirection::kAscending ? 1.0 : -1.0;
   const int added_back = extendEnd(input, flight, far_climb, true, estimate);
-  const int added_front =
-      std::getenv("NO_FRONT") ? 0 : extendEnd(input, flight, -far_climb, false, estimate);
+  const int added_front = extendEnd(input, flight, -far_climb, false, estimate);
   if (added_front > 0) {
     // The stair frame's origin moves to the new first nosing's centre.
     const StairStepEstimate first = estimate.steps.front();

@@ -964,9 +964,6 @@ struct StairModelEstimator::Impl {
       input.intrinsics = observation.intrinsics;
       input.target_from_camera = observation.target_from_camera;
       input.depth = observation.depth;
-      FlightExtensionParams extension = self.extender_.params();
-      extension.min_surface_pixels = params.min_surface_pixels;
-      self.extender_.setParams(extension);
       self.extender_.extend(input, estimate);
     }
     self.debug_.model_ms = watch.lap();
@@ -1225,8 +1222,25 @@ struct StairModelEstimator::Impl {
   }
 };
 
+namespace {
+
+// The extension places a step on as many pixels as the segmentation needs for a surface.
+FlightExtensionParams extensionParams(const StairModelParams& params) {
+  FlightExtensionParams extension;
+  extension.min_surface_pixels = params.min_surface_pixels;
+  return extension;
+}
+
+}  // namespace
+
 StairModelEstimator::StairModelEstimator(StairModelParams params)
-    : params_(params), fitter_(params.plane_fit) {}
+    : params_(params), fitter_(params.plane_fit), extender_(extensionParams(params)) {}
+
+void StairModelEstimator::setParams(const StairModelParams& params) {
+  params_ = params;
+  fitter_ = RobustPlaneFitter(params.plane_fit);
+  extender_.setParams(extensionParams(params));
+}
 
 void StairModelEstimator::estimate(const StairObservation& observation, StairEstimate& estimate) {
   if (observation.clouds == nullptr) {

@@ -89,6 +89,12 @@ class FlightExtender {
     // Points this close to a plane (metres, or closer than their depth noise) lie on it.
     double band = 0.0;
   };
+  // The rays' support of a planar patch (see the definition); treadSupport and riserSupport are
+  // its two orientations.
+  template <int kNormal, int kAlong>
+  Support patchSupport(double position, double facing, double along_min, double along_max,
+                       double y_min, double y_max, double separation, const Edges& edges,
+                       std::vector<float>* positions, std::vector<float>* along_hits) const;
   // A horizontal patch at `height` (x, y within the limits), the surface one `separation` lower
   // its alternative; the on-plane points' heights go to `heights`, their x on the plane to
   // `fronts`.

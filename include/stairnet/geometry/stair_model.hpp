@@ -117,7 +117,7 @@ class StairModelEstimator {
   explicit StairModelEstimator(StairModelParams params = {});
 
   const StairModelParams& params() const { return params_; }
-  void setParams(const StairModelParams& params) { params_ = params; }
+  void setParams(const StairModelParams& params);
 
   // Throws std::invalid_argument naming the problem (missing clouds, pixel/point count
   // mismatch, invalid intrinsics, zero gravity).

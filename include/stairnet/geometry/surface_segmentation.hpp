@@ -79,12 +79,12 @@ struct SegmentationParams {
   // horizontal. Fragments whose plane has fewer inliers than min_inlier_ratio are dropped.
   double max_tilt_rad = 0.26;
   double min_inlier_ratio = 0.5;
-  // A fragment that depth alone does not split is cut along a split line (segment()'s
-  // split_lines) when the medians of its two sides along the split axis lie at least
-  // min_separation apart and each side has min_points: depth noise at range blurs the gap
-  // between touching surfaces, not their mean positions.
   // A fragment whose plane holds fewer inliers than this is split even without a clear gap.
   double min_single_ratio = 0.85;
+  // (No parameter of its own: a fragment that depth alone does not split is cut along a split
+  // line, segment()'s split_lines, when the medians of its two sides along the split axis lie
+  // at least min_separation apart and each side has min_points. Depth noise at range blurs the
+  // gap between touching surfaces, not their mean positions.)
   // Fit treads exactly horizontal and risers exactly vertical (about `up`); the free fit then
   // only judges plausibility. Off: free fits within max_tilt_rad.
   bool constrain_normals = true;
