@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "stairnet/class_mask.hpp"
 #include "stairnet/geometry/stair_model.hpp"
 #include "stairnet/geometry/stair_surface_filter.hpp"
 #include "stairnet/surface_cloud.hpp"
@@ -25,10 +26,21 @@ struct GeometryFixture {
   SurfaceClouds clouds;
   StairObservation observation;
 
-  GeometryFixture(int stride, bool descending) {
+  // swap_classes: the masks' riser and tread swapped, the network's worst labelling (every
+  // point contradicts its depth), for the depth-based class correction's full cost.
+  GeometryFixture(int stride, bool descending, bool swap_classes = false) {
     const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
     synth::FrameGenerator generator;
     generator.generate(descending ? kDescendingSeed : kAscendingSeed, intrinsics, frame);
+    if (swap_classes) {
+      frame.class_mask.forEach<std::uint8_t>([](std::uint8_t& label, const int*) {
+        if (label == kRiser) {
+          label = kTread;
+        } else if (label == kTread) {
+          label = kRiser;
+        }
+      });
+    }
     CloudParams cloud_params;
     cloud_params.stride = stride;
     cloud_params.with_color = false;
@@ -41,10 +53,13 @@ struct GeometryFixture {
   }
 };
 
-void runStairModel(benchmark::State& state, bool descending) {
+void runStairModel(benchmark::State& state, bool descending, bool relabel = true,
+                   bool swap_classes = false) {
   const int stride = static_cast<int>(state.range(0));
-  GeometryFixture fixture(stride, descending);
-  StairModelEstimator estimator;
+  GeometryFixture fixture(stride, descending, swap_classes);
+  StairModelParams params;
+  params.relabel_by_depth = relabel;
+  StairModelEstimator estimator(params);
   StairEstimate estimate;
   estimator.estimate(fixture.observation, estimate);  // warm the buffers
   double segment_ms = 0.0, model_ms = 0.0;
@@ -67,6 +82,16 @@ BENCHMARK(BM_StairModel640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_StairModel640x480Descending(benchmark::State& state) { runStairModel(state, true); }
 BENCHMARK(BM_StairModel640x480Descending)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The depth-based class correction (relabel_by_depth): off, where it finds nothing to move
+// (the masks above are right), and where every point must move (riser and tread swapped).
+void BM_StairModel640x480NoRelabel(benchmark::State& state) { runStairModel(state, false, false); }
+BENCHMARK(BM_StairModel640x480NoRelabel)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_StairModel640x480SwappedClasses(benchmark::State& state) {
+  runStairModel(state, false, true, true);
+}
+BENCHMARK(BM_StairModel640x480SwappedClasses)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The cloud filter after the model (the node's filter_clouds): every riser/tread point checked
 // against the frame's stair surfaces. Each iteration filters a fresh copy of the clouds (the

@@ -59,6 +59,7 @@ max_run: 0.50
 min_surface_pixels: 400     # pixels a tread/riser needs (at cloud_stride 1)
 max_tread_tilt_deg: 15.0    # degrees a tread's free plane fit may tilt from level
 max_riser_tilt_deg: 15.0    # ... a riser's from vertical
+relabel_by_depth: true      # points take the class their depth shows where the network grossly contradicts it
 extend_flight: true         # continue the flight where the depth shows the steps its rise/run predict
 filter_clouds: false        # true: riser/tread clouds keep only points on the 3D stair (~4-5 ms per 100k points)
 track_stairs: true

@@ -42,6 +42,9 @@ constexpr double kFrontContinuesShare = 0.7;
 constexpr double kFrontProbePerTolerance = 2.5;
 constexpr int kFrontProbeColumns = 2;
 
+// An end step narrower than this share of the flight's median width is no step of it.
+constexpr double kNarrowEndShare = 0.25;
+
 // Smallest positive column step between consecutive points of one row: the cloud's stride.
 int detectStride(const SurfaceClouds& clouds) {
   int best = 0;
@@ -762,7 +765,9 @@ struct StairModelEstimator::Impl {
       ++valid;
       on_plane += std::abs(measured - p.z()) <= planeTolerance(p.z() * p.z());
     }
-    return valid >= kFrontSamples / 2 && on_plane >= kFrontContinuesShare * valid;
+    // A third of the samples decide: near the camera the probe of the floor's mask edge often
+    // falls below the image or on dropouts.
+    return valid >= kFrontSamples / 3 && on_plane >= kFrontContinuesShare * valid;
   }
 
   // A surface's lateral (stair-frame y) extent: its edges, or its centre where one is unknown.
@@ -902,6 +907,11 @@ struct StairModelEstimator::Impl {
                observation.target_from_camera, "tread", self.tread_points_);
     loadPoints(clouds.riser, clouds.riser_pixels, observation.intrinsics,
                observation.target_from_camera, "riser", self.riser_points_);
+    if (params.relabel_by_depth && observation.depth != nullptr && observation.gravity_aligned) {
+      self.relabeler_.relabel(*observation.depth, observation.intrinsics,
+                              observation.target_from_camera, up, self.tread_points_,
+                              self.riser_points_);
+    }
 
     loadSplitLines();
     if (!observation.gravity_aligned) estimateUpFromTreads();
@@ -1000,6 +1010,30 @@ struct StairModelEstimator::Impl {
     }
   }
 
+  // An end step far narrower than the flight, where both its sides are in view, is a stray
+  // surface that links by height (the top of a side wall or a handrail's base), not a step:
+  // a flight's steps are about equally wide.
+  void dropNarrowEnds(std::vector<StepBuild>& flight) const {
+    const auto narrow = [&](std::size_t end) {
+      const double width = flight[end].width;
+      if (!std::isfinite(width)) return false;
+      std::vector<double> others;
+      for (std::size_t i = 0; i < flight.size(); ++i) {
+        if (i != end && std::isfinite(flight[i].width)) others.push_back(flight[i].width);
+      }
+      return !others.empty() && width < kNarrowEndShare * median(others);
+    };
+    while (flight.size() >= 3) {
+      if (narrow(flight.size() - 1)) {
+        flight.pop_back();
+      } else if (narrow(0)) {
+        flight.erase(flight.begin());
+      } else {
+        break;
+      }
+    }
+  }
+
   void fillEstimate(const Axes& axes, int sign, StairEstimate& estimate) {
     if (steps.empty()) return;
     // The flight: the longest chain of plausible neighbours in height order (ties: the one
@@ -1049,6 +1083,7 @@ struct StairModelEstimator::Impl {
     }
     std::reverse(flight.begin(), flight.end());
     trimFlight(flight);
+    dropNarrowEnds(flight);
     const std::size_t n = flight.size();
 
     // Rises and runs, climbing order.
@@ -1234,12 +1269,16 @@ FlightExtensionParams extensionParams(const StairModelParams& params) {
 }  // namespace
 
 StairModelEstimator::StairModelEstimator(StairModelParams params)
-    : params_(params), fitter_(params.plane_fit), extender_(extensionParams(params)) {}
+    : params_(params),
+      fitter_(params.plane_fit),
+      extender_(extensionParams(params)),
+      relabeler_(params.relabel) {}
 
 void StairModelEstimator::setParams(const StairModelParams& params) {
   params_ = params;
   fitter_ = RobustPlaneFitter(params.plane_fit);
   extender_.setParams(extensionParams(params));
+  relabeler_.setParams(params.relabel);
 }
 
 void StairModelEstimator::estimate(const StairObservation& observation, StairEstimate& estimate) {

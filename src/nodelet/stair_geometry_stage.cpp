@@ -84,6 +84,7 @@ StairGeometryParams readStairGeometryParams(const ros::NodeHandle& nh) {
   nh.param("max_tread_tilt_deg", p.model.max_tread_tilt_deg, p.model.max_tread_tilt_deg);
   nh.param("max_riser_tilt_deg", p.model.max_riser_tilt_deg, p.model.max_riser_tilt_deg);
   nh.param("min_surface_pixels", p.model.min_surface_pixels, p.model.min_surface_pixels);
+  nh.param("relabel_by_depth", p.model.relabel_by_depth, p.model.relabel_by_depth);
   nh.param("extend_flight", p.model.extend_flight, p.model.extend_flight);
   nh.param("track_timeout", p.tracker.timeout_s, p.tracker.timeout_s);
   nh.param("track_min_hits", p.tracker.min_hits, p.tracker.min_hits);

@@ -8,6 +8,7 @@
 
 #include "stairnet/camera_intrinsics.hpp"
 #include "stairnet/geometry/flight_extension.hpp"
+#include "stairnet/geometry/orientation_relabel.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
 #include "stairnet/geometry/strip_edges.hpp"
 #include "stairnet/geometry/surface_segmentation.hpp"
@@ -60,6 +61,11 @@ struct StairModelParams {
   // Continue the flight beyond its far end where the depth shows the steps its rise and run
   // predict (FlightExtender): the far steps' surfaces no longer separate in the masks.
   bool extend_flight = true;
+  // Before segmenting, give points the class their depth shows where it clearly contradicts the
+  // network on a large share of a class (OrientationRelabeler: a flight labelled riser
+  // throughout). Needs the observation's depth and gravity.
+  bool relabel_by_depth = true;
+  OrientationRelabelParams relabel;
   // Floor for every reported one-sigma uncertainty (calibration, mask edges), metres.
   double min_stddev = 0.002;
   // The cloud's pixel stride; 0 = detect it from the pixels.
@@ -142,6 +148,7 @@ class StairModelEstimator {
   SurfaceSegmenter riser_segmenter_;
   RobustPlaneFitter fitter_;
   FlightExtender extender_;
+  OrientationRelabeler relabeler_;
   // Per-frame scratch (kept so that warm frames do not reallocate).
   std::vector<float> along_;
   std::vector<float> lateral_;

@@ -41,6 +41,7 @@ struct Options {
   int stride = 1;
   bool gt_lines = false;
   bool extend_flight = true;
+  bool relabel_by_depth = true;
   bool verbose = false;
   int only = -1;  // evaluate just this scene index, printing every step
 };
@@ -48,7 +49,8 @@ struct Options {
 void usage() {
   std::cerr
       << "usage: stairnet_stair_eval [--scenes N] [--seed S] [--model FILE.onnx] [--device D]\n"
-         "                           [--stride K] [--gt-lines] [--no-extension] [--json OUT]\n"
+         "                           [--stride K] [--gt-lines] [--no-extension] [--no-relabel]\n"
+         "                           [--json OUT]\n"
          "                           [--verbose]\n"
          "  --scenes N   generated scenes (default 200)\n"
          "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
@@ -56,6 +58,7 @@ void usage() {
          "  --stride K   cloud pixel stride (default 1)\n"
          "  --gt-lines   give the ground-truth nosing lines to the geometry in the mask run\n"
          "  --no-extension  without the flight extension (StairModelParams::extend_flight)\n"
+         "  --no-relabel    without the depth-based class correction (relabel_by_depth)\n"
          "  --json OUT   write the rows as JSON\n";
 }
 
@@ -83,6 +86,8 @@ Options parse(int argc, char** argv) {
       o.gt_lines = true;
     } else if (arg == "--no-extension") {
       o.extend_flight = false;
+    } else if (arg == "--no-relabel") {
+      o.relabel_by_depth = false;
     } else if (arg == "--verbose") {
       o.verbose = true;
     } else if (arg == "--only") {
@@ -433,6 +438,7 @@ int run(const Options& options) {
   const SurfaceCloudBuilder cloud_builder(cloud_params);
   StairModelParams model_params;
   model_params.extend_flight = options.extend_flight;
+  model_params.relabel_by_depth = options.relabel_by_depth;
   StairModelEstimator estimator(model_params);
   const int min_pixels = estimator.params().min_surface_pixels;
 
