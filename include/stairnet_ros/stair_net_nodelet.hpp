@@ -21,6 +21,7 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <boost/make_shared.hpp>
@@ -159,6 +160,8 @@ class StairNetNodelet : public nodelet::Nodelet {
   stairnet::Detection detection_;
   DepthLookup depth_lookup_;
   DebugOverlay overlay_;
+  // The last published clouds, filled again once nobody holds them (reusableMessage).
+  boost::shared_ptr<sensor_msgs::PointCloud2> riser_message_, tread_message_;
   // The 3D stair model (null with ~stair_geometry: false). tf is listened to from start-up:
   // bags publish /tf_static once, at their start.
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;

@@ -488,7 +488,7 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   }
 
   // Messages are built for subscribed outputs only; each is a fresh buffer because intra-process
-  // subscribers keep the published pointer.
+  // subscribers keep the published pointer (the clouds reuse theirs once nobody holds them).
   boost::shared_ptr<visualization_msgs::MarkerArray> markers;
   if (with_depth && markers_pub_.getNumSubscribers() > 0) {
     markers = boost::make_shared<visualization_msgs::MarkerArray>();
@@ -542,11 +542,11 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   }
   boost::shared_ptr<sensor_msgs::PointCloud2> riser_cloud, tread_cloud;
   if (with_depth && riser_pub_.getNumSubscribers() > 0) {
-    riser_cloud = boost::make_shared<sensor_msgs::PointCloud2>();
+    riser_cloud = reusableMessage(riser_message_);
     toPointCloud2(detection_.clouds.riser, publish_color_, header, *riser_cloud);
   }
   if (with_depth && tread_pub_.getNumSubscribers() > 0) {
-    tread_cloud = boost::make_shared<sensor_msgs::PointCloud2>();
+    tread_cloud = reusableMessage(tread_message_);
     toPointCloud2(detection_.clouds.tread, publish_color_, header, *tread_cloud);
   }
   const double cloud_ms = node_clock.lap();

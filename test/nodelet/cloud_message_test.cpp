@@ -85,5 +85,31 @@ TEST(CloudMessage, EmptyCloudIsAValidEmptyMessage) {
   EXPECT_EQ(message.fields.size(), 4u);
 }
 
+TEST(CloudMessage, ReusableMessageIsReusedOnlyOnceNobodyElseHoldsIt) {
+  boost::shared_ptr<sensor_msgs::PointCloud2> slot;
+  const sensor_msgs::PointCloud2* first = reusableMessage(slot).get();
+  ASSERT_NE(first, nullptr);
+  EXPECT_EQ(reusableMessage(slot).get(), first);  // the returned copy was dropped
+  const boost::shared_ptr<const sensor_msgs::PointCloud2> subscriber = reusableMessage(slot);
+  const boost::shared_ptr<sensor_msgs::PointCloud2> next = reusableMessage(slot);
+  EXPECT_NE(next.get(), first);  // still held: a fresh one
+  EXPECT_EQ(subscriber.get(), first);
+  EXPECT_EQ(slot.get(), next.get());
+}
+
+TEST(CloudMessage, RefilledMessageEqualsAFreshOne) {
+  stairnet::SurfaceCloud large = threePoints();
+  for (int i = 0; i < 3; ++i) large.push_back(large[static_cast<std::size_t>(i)]);
+  const stairnet::SurfaceCloud small = threePoints();
+  for (const bool with_color : {true, false}) {
+    sensor_msgs::PointCloud2 reused;
+    toPointCloud2(large, !with_color, header(), reused);
+    toPointCloud2(small, with_color, header(), reused);
+    sensor_msgs::PointCloud2 fresh;
+    toPointCloud2(small, with_color, header(), fresh);
+    EXPECT_EQ(reused, fresh);
+  }
+}
+
 }  // namespace
 }  // namespace stairnet_ros
