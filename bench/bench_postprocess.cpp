@@ -133,6 +133,18 @@ void BM_Preprocess(benchmark::State& state) {
 }
 BENCHMARK(BM_Preprocess)->Unit(benchmark::kMillisecond)->Repetitions(5);
 
+// The bundled demo model's 256 px input, as the node runs it.
+void BM_Preprocess256(benchmark::State& state) {
+  const cv::Mat image = cameraImage();
+  Preprocessor preprocessor;
+  cv::Mat blob;
+  for (auto _ : state) {
+    preprocessor.run(image, ColorOrder::kBGR, 256, blob);
+    benchmark::DoNotOptimize(blob.data);
+  }
+}
+BENCHMARK(BM_Preprocess256)->Unit(benchmark::kMillisecond)->Repetitions(5);
+
 // Table 4 of the paper, stage by stage: PostProcessor::run (everything after the forward pass) on
 // six generated 640x480 D435i-like frames, fed with a perfect network's outputs (encoded
 // ground-truth lines, ground-truth segmentation) and the frame's aligned sensor depth. The

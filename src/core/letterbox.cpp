@@ -1,6 +1,7 @@
 #include "stairnet/letterbox.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -47,6 +48,38 @@ cv::Matx23d Letterbox::inputToImageTransform() const {
           0.0, inv, 0.5 * inv - 0.5 - padding_.y};
 }
 
+namespace {
+
+// Where the image's rows (or columns) land in the network input when the image is resized on its
+// own instead of as part of the padded square: [begin, begin + count). True only when that gives
+// exactly the padded square's result. cv::resize (INTER_LINEAR, downscaling) samples output i at
+// float((i + 0.5) * scale - 0.5) in the source: the image alone must be scaled by the same ratio,
+// its first output must start the same sampling pattern (same integer part shifted by the
+// padding, same fraction, at every output), and the outputs outside the range then read padding
+// only (zero).
+bool imageRangeInInput(int extent, int padding, int side, int input_size, int& begin, int& count) {
+  if (side < input_size) return false;  // upscaling blends the first image row with padding
+  const long long scaled_padding = static_cast<long long>(padding) * input_size;
+  const long long scaled_extent = static_cast<long long>(extent) * input_size;
+  if (scaled_padding % side != 0 || scaled_extent % side != 0) return false;
+  begin = static_cast<int>(scaled_padding / side);
+  count = static_cast<int>(scaled_extent / side);
+  if (count <= 0) return false;
+  const double scale = 1.0 / (static_cast<double>(input_size) / side);  // as cv::resize does
+  for (int i = 0; i < count; ++i) {
+    const auto local = static_cast<float>((i + 0.5) * scale - 0.5);
+    const auto global = static_cast<float>((i + begin + 0.5) * scale - 0.5);
+    const float local_floor = std::floor(local), global_floor = std::floor(global);
+    if (global_floor - local_floor != static_cast<float>(padding) ||
+        global - global_floor != local - local_floor) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 Preprocessor::Preprocessor(InputNormalization normalization) : normalization_(normalization) {
   for (int channel = 0; channel < 3; ++channel) {
     if (!(normalization.std[channel] != 0.0)) {
@@ -80,18 +113,39 @@ const Letterbox& Preprocessor::run(const cv::Mat& image, ColorOrder order, int i
   }
   letterbox_ = Letterbox(image.size(), input_size);
 
-  const cv::Mat* square = &image;
   const cv::Point pad = letterbox_.padding();
   const int side = letterbox_.paddedSide();
-  if (side != image.cols || side != image.rows) {
-    cv::copyMakeBorder(image, padded_, pad.y, side - image.rows - pad.y, pad.x,
-                       side - image.cols - pad.x, cv::BORDER_CONSTANT, cv::Scalar::all(0));
-    square = &padded_;
-  }
-  const cv::Mat* resized = square;
-  if (side != input_size) {
-    cv::resize(*square, resized_, cv::Size(input_size, input_size), 0.0, 0.0, cv::INTER_LINEAR);
+  const cv::Mat* resized = &image;
+  cv::Rect region;  // the image in the input, when it can be resized without the padding
+  const bool padded = side != image.cols || side != image.rows;
+  if (padded && side != input_size &&
+      imageRangeInInput(image.cols, pad.x, side, input_size, region.x, region.width) &&
+      imageRangeInInput(image.rows, pad.y, side, input_size, region.y, region.height)) {
+    // Same pixels as padding and resizing the square, without writing and reading the square.
+    resized_.create(input_size, input_size, image.type());
+    resized_.rowRange(0, region.y).setTo(cv::Scalar::all(0));
+    resized_.rowRange(region.y + region.height, input_size).setTo(cv::Scalar::all(0));
+    resized_.rowRange(region.y, region.y + region.height)
+        .colRange(0, region.x)
+        .setTo(cv::Scalar::all(0));
+    resized_.rowRange(region.y, region.y + region.height)
+        .colRange(region.x + region.width, input_size)
+        .setTo(cv::Scalar::all(0));
+    cv::Mat inside = resized_(region);
+    const uchar* target = inside.data;
+    cv::resize(image, inside, region.size(), 0.0, 0.0, cv::INTER_LINEAR);
+    if (inside.data != target) throw std::logic_error("Preprocessor: resize reallocated");
     resized = &resized_;
+  } else {
+    if (padded) {
+      cv::copyMakeBorder(image, padded_, pad.y, side - image.rows - pad.y, pad.x,
+                         side - image.cols - pad.x, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+      resized = &padded_;
+    }
+    if (side != input_size) {
+      cv::resize(*resized, resized_, cv::Size(input_size, input_size), 0.0, 0.0, cv::INTER_LINEAR);
+      resized = &resized_;
+    }
   }
 
   const int blob_shape[] = {1, 3, input_size, input_size};

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -174,6 +175,35 @@ TEST(Preprocessor, LetterboxesAWhiteRectangleWhereTheGeometrySaysAndPadsWithZero
   preprocessor.run(image, ColorOrder::kRGB, 512, blob);
   for (int y : {0, 63, 448, 511}) EXPECT_EQ(blobAt(blob, 1, y, 100), -1.0f) << y;
   for (int y : {64, 200, 447}) EXPECT_EQ(blobAt(blob, 1, y, 100), 1.0f) << y;
+}
+
+// Resizing the image alone where the geometry allows must give the padded square's pixels.
+TEST(Preprocessor, GivesThePaddedSquaresBlobForEveryGeometry) {
+  const cv::Size sizes[] = {{640, 480}, {480, 640}, {1280, 720}, {848, 480},
+                            {320, 240}, {641, 479}, {640, 360}};
+  cv::RNG rng(3);
+  for (const cv::Size size : sizes) {
+    for (const int input_size : {256, 320, 416, 512, 640}) {
+      cv::Mat image(size, CV_8UC3);
+      rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+      const Letterbox letterbox(size, input_size);
+      const int side = letterbox.paddedSide();
+      cv::Mat square;
+      cv::copyMakeBorder(image, square, letterbox.padding().y,
+                         side - size.height - letterbox.padding().y, letterbox.padding().x,
+                         side - size.width - letterbox.padding().x, cv::BORDER_CONSTANT,
+                         cv::Scalar::all(0));
+      Preprocessor preprocessor;
+      cv::Mat blob, expected;
+      preprocessor.run(square, ColorOrder::kBGR, input_size, expected);
+      for (int frame = 0; frame < 2; ++frame) {  // the second run reuses the buffers
+        preprocessor.run(image, ColorOrder::kBGR, input_size, blob);
+        ASSERT_EQ(blob.total(), expected.total());
+        EXPECT_EQ(cv::norm(blob.reshape(1, 1), expected.reshape(1, 1), cv::NORM_INF), 0.0)
+            << size << " -> " << input_size << " frame " << frame;
+      }
+    }
+  }
 }
 
 TEST(Preprocessor, ReusesTheBlobAcrossFrames) {
