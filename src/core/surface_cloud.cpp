@@ -35,6 +35,27 @@ struct Camera {
   float inv_fx, inv_fy, cx, cy;
 };
 
+// Writes a frame's points by index into a vector that keeps its size from the last frame: room is
+// made a row at a time (constructing only what this frame needs beyond the last one's points)
+// and the vector is cut to the points written at the end. A push_back per point costs more than
+// the back-projection.
+template <typename Vector>
+class RowAppender {
+ public:
+  explicit RowAppender(Vector& vector) : vector_(vector) {}
+  // Room for `count` more; the next free slot.
+  typename Vector::value_type* room(std::size_t count) {
+    if (vector_.size() < written_ + count) vector_.resize(written_ + count);
+    return vector_.data() + written_;
+  }
+  void advance(std::size_t count) { written_ += count; }
+  void finish() { vector_.resize(written_); }
+
+ private:
+  Vector& vector_;
+  std::size_t written_ = 0;
+};
+
 // The per-pixel loop for one depth encoding (uint16 mm or float m) and colour source.
 template <typename DepthT, ColorSource kSource>
 void backProject(const cv::Mat& class_mask, const cv::Mat& depth, const cv::Mat& color,
@@ -43,12 +64,20 @@ void backProject(const cv::Mat& class_mask, const cv::Mat& depth, const cv::Mat&
   const int stride = params.stride;
   const auto min_depth = static_cast<float>(params.min_depth);
   const auto max_depth = static_cast<float>(params.max_depth);
+  const auto row_points = static_cast<std::size_t>((depth.cols + stride - 1) / stride);
+  RowAppender riser(clouds.riser.points), tread(clouds.tread.points);
+  RowAppender riser_pixels(clouds.riser_pixels), tread_pixels(clouds.tread_pixels);
   for (int v = 0; v < depth.rows; v += stride) {
     const uchar* classes = class_mask.ptr<uchar>(v);
     const DepthT* depth_row = depth.ptr<DepthT>(v);
     const uchar* color_row = kSource == ColorSource::kClass ? nullptr : color.ptr<uchar>(v);
     // Rays K^-1 [u v 1]^T factor into a column term and a row term.
     const float ray_y = (static_cast<float>(v) - camera.cy) * camera.inv_fy;
+    SurfacePoint* riser_out = riser.room(row_points);
+    SurfacePoint* tread_out = tread.room(row_points);
+    cv::Point* riser_pixel_out = riser_pixels.room(row_points);
+    cv::Point* tread_pixel_out = tread_pixels.room(row_points);
+    std::size_t risers = 0, treads = 0;
     for (int u = 0; u < depth.cols; u += stride) {
       const uchar surface = classes[u];
       if (surface != kRiser && surface != kTread) continue;
@@ -58,11 +87,24 @@ void backProject(const cv::Mat& class_mask, const cv::Mat& depth, const cv::Mat&
       const bool is_riser = surface == kRiser;
       const ClassColor rgb = pixelColor<kSource>(color_row, u, is_riser);
       const float x = (static_cast<float>(u) - camera.cx) * camera.inv_fx * z;
-      (is_riser ? clouds.riser : clouds.tread)
-          .points.emplace_back(x, ray_y * z, z, rgb.r, rgb.g, rgb.b);
-      (is_riser ? clouds.riser_pixels : clouds.tread_pixels).emplace_back(u, v);
+      const SurfacePoint point(x, ray_y * z, z, rgb.r, rgb.g, rgb.b);
+      if (is_riser) {
+        riser_out[risers] = point;
+        riser_pixel_out[risers++] = cv::Point(u, v);
+      } else {
+        tread_out[treads] = point;
+        tread_pixel_out[treads++] = cv::Point(u, v);
+      }
     }
+    riser.advance(risers);
+    riser_pixels.advance(risers);
+    tread.advance(treads);
+    tread_pixels.advance(treads);
   }
+  riser.finish();
+  tread.finish();
+  riser_pixels.finish();
+  tread_pixels.finish();
 }
 
 template <typename DepthT>
@@ -154,7 +196,7 @@ void SurfaceCloudBuilder::build(const cv::Mat& class_mask, const cv::Mat& depth,
     }
   }
 
-  clouds.clear();
+  // backProject overwrites the clouds (keeping their size from the last frame).
   const Camera camera = {static_cast<float>(1.0 / intrinsics.fx),
                          static_cast<float>(1.0 / intrinsics.fy), static_cast<float>(intrinsics.cx),
                          static_cast<float>(intrinsics.cy)};

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "stairnet/class_mask.hpp"
 #include "stairnet/surface_cloud.hpp"
@@ -172,6 +174,45 @@ TEST(SurfaceCloudBuilder, KeepsItsBuffersAcrossFrames) {
   EXPECT_EQ(clouds.riser_pixels.data(), pixels);
   EXPECT_EQ(clouds.riser.size(), 48u);
   EXPECT_FLOAT_EQ(clouds.riser[0].z, 2.0f);
+}
+
+// The builder overwrites the clouds of the last frame in place: after a larger frame, a frame of
+// fewer points must give exactly the clouds a fresh builder gives.
+TEST(SurfaceCloudBuilder, OverwritesALargerFrameExactly) {
+  cv::RNG rng(5);
+  const auto random_frame = [&](double surface_share, cv::Mat& mask, cv::Mat& depth,
+                                cv::Mat& image) {
+    mask.create(6, 8, CV_8UC1);
+    depth.create(6, 8, CV_16UC1);
+    image.create(6, 8, CV_8UC3);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+    for (int v = 0; v < 6; ++v) {
+      for (int u = 0; u < 8; ++u) {
+        const bool surface = rng.uniform(0.0, 1.0) < surface_share;
+        mask.at<uchar>(v, u) = !surface ? kBackground : rng.uniform(0, 2) == 0 ? kRiser : kTread;
+        depth.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(rng.uniform(0, 3000));
+      }
+    }
+  };
+  SurfaceCloudBuilder builder;
+  SurfaceClouds reused;
+  for (const double share : {0.9, 0.2, 0.6, 0.0, 1.0, 0.3}) {
+    cv::Mat mask, depth, image;
+    random_frame(share, mask, depth, image);
+    builder.build(mask, depth, smallCamera(), image, ColorOrder::kBGR, reused);
+    SurfaceClouds fresh;
+    SurfaceCloudBuilder().build(mask, depth, smallCamera(), image, ColorOrder::kBGR, fresh);
+    for (const auto& [a, b] :
+         {std::pair(&reused.riser, &fresh.riser), std::pair(&reused.tread, &fresh.tread)}) {
+      ASSERT_EQ(a->size(), b->size()) << share;
+      EXPECT_EQ(a->width, b->width);
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        EXPECT_EQ(std::memcmp(&(*a)[i], &(*b)[i], sizeof(SurfacePoint)), 0) << share << " " << i;
+      }
+    }
+    EXPECT_EQ(reused.riser_pixels, fresh.riser_pixels) << share;
+    EXPECT_EQ(reused.tread_pixels, fresh.tread_pixels) << share;
+  }
 }
 
 void expectInvalidArgument(const std::function<void()>& call, const std::string& needle) {
