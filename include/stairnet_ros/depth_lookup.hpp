@@ -40,6 +40,8 @@ class DepthLookup {
 
   // Valid pixels among every `stride`-th pixel in both directions.
   int countValid(int stride) const;
+  // countValid(stride) > 0, stopping at the first valid pixel.
+  bool hasValid(int stride) const;
 
  private:
   // Continuous colour coordinates -> depth pixel index coordinates (pixel centres at integers).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,32 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 std::string sizeText(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
+}
+
+// stairnet::depthMetres for a known pixel type, without its per-pixel type and bounds checks.
+float metres(std::uint16_t millimetres) { return 0.001f * millimetres; }
+float metres(float value) { return value; }
+
+// Calls visit(z) for the valid depths in rows [row_begin, row_end] x cols [col_begin, col_end]
+// (clipped to the image) in row-major order, as depthAt would accept them, until it returns
+// false.
+template <typename Pixel, typename Visit>
+void visitValid(const cv::Mat& depth, int row_begin, int row_end, int col_begin, int col_end,
+                int stride, double min_depth, double max_depth, Visit visit) {
+  row_begin = std::max(row_begin, 0);
+  col_begin = std::max(col_begin, 0);
+  row_end = std::min(row_end, depth.rows - 1);
+  col_end = std::min(col_end, depth.cols - 1);
+  for (int row = row_begin; row <= row_end; row += stride) {
+    const Pixel* pixels = depth.ptr<Pixel>(row);
+    for (int col = col_begin; col <= col_end; col += stride) {
+      const float z = metres(pixels[col]);
+      // depthMetres' validity, then the range (the negated comparisons also reject NaN).
+      if (!(z > 0.0f && z <= std::numeric_limits<float>::max())) continue;
+      if (!(z >= min_depth && z <= max_depth)) continue;
+      if (!visit(z)) return;
+    }
+  }
 }
 
 }  // namespace
@@ -58,13 +85,17 @@ cv::Point DepthLookup::toDepthPixel(cv::Point2f color_point) const {
 }
 
 void DepthLookup::collectWindow(cv::Point center, int radius) const {
-  for (int row = center.y - radius; row <= center.y + radius; ++row) {
-    for (int col = center.x - radius; col <= center.x + radius; ++col) {
-      const float z = depthAt(col, row);
-      if (!std::isnan(z)) {
-        samples_.push_back(z);
-      }
-    }
+  if (depth_.empty()) return;
+  const auto keep = [this](float z) {
+    samples_.push_back(z);
+    return true;
+  };
+  if (depth_.type() == CV_16UC1) {
+    visitValid<std::uint16_t>(depth_, center.y - radius, center.y + radius, center.x - radius,
+                              center.x + radius, 1, min_depth_, max_depth_, keep);
+  } else {
+    visitValid<float>(depth_, center.y - radius, center.y + radius, center.x - radius,
+                      center.x + radius, 1, min_depth_, max_depth_, keep);
   }
 }
 
@@ -107,6 +138,24 @@ cv::Point3f DepthLookup::backProject(cv::Point2f color_point, float z) const {
   const cv::Point2f p = toDepthCoordinates(color_point);
   return {static_cast<float>((p.x - intrinsics_.cx) / intrinsics_.fx * z),
           static_cast<float>((p.y - intrinsics_.cy) / intrinsics_.fy * z), z};
+}
+
+bool DepthLookup::hasValid(int stride) const {
+  if (depth_.empty()) return false;
+  stride = std::max(stride, 1);
+  bool found = false;
+  const auto stop = [&found](float) {
+    found = true;
+    return false;
+  };
+  if (depth_.type() == CV_16UC1) {
+    visitValid<std::uint16_t>(depth_, 0, depth_.rows - 1, 0, depth_.cols - 1, stride, min_depth_,
+                              max_depth_, stop);
+  } else {
+    visitValid<float>(depth_, 0, depth_.rows - 1, 0, depth_.cols - 1, stride, min_depth_,
+                      max_depth_, stop);
+  }
+  return found;
 }
 
 int DepthLookup::countValid(int stride) const {

@@ -468,7 +468,7 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
     input.depth_intrinsics = frame.depth_intrinsics;
     depth_lookup_.reset(input.depth, input.depth_intrinsics, input.image.size(),
                         post.cloud.min_depth, post.cloud.max_depth);
-    if (depth_lookup_.countValid(4) == 0) {
+    if (!depth_lookup_.hasValid(4)) {
       const std::string text =
           depth_topic_ + ": no valid depth in [" + std::to_string(post.cloud.min_depth) + ", " +
           std::to_string(post.cloud.max_depth) + "] m (frame " + stampText(frame.header.stamp) +

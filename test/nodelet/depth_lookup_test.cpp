@@ -1,8 +1,11 @@
 #include "stairnet_ros/depth_lookup.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -40,6 +43,55 @@ TEST(DepthLookup, ReadsMillimetresAndMetresWithinTheRange) {
   EXPECT_TRUE(std::isnan(lookup.depthAt(1, 0)));
   EXPECT_TRUE(std::isnan(lookup.depthAt(0, 1)));
   EXPECT_EQ(lookup.countValid(1), 2);
+}
+
+// Window medians (medianNearStart collects the same windows) and hasValid agree with depthAt pixel
+// by pixel: at the image border, with holes, out-of-range and non-finite depths, in both encodings.
+TEST(DepthLookup, WindowsAndValidityAgreeWithDepthAt) {
+  cv::RNG rng(9);
+  cv::Mat mm(12, 16, CV_16UC1), m(12, 16, CV_32FC1);
+  for (int row = 0; row < 12; ++row) {
+    for (int col = 0; col < 16; ++col) {
+      const int kind = rng.uniform(0, 6);
+      mm.at<std::uint16_t>(row, col) =
+          static_cast<std::uint16_t>(kind == 0   ? 0
+                                     : kind == 1 ? 7000
+                                                 : rng.uniform(100, 6500));
+      m.at<float>(row, col) = kind == 0   ? std::numeric_limits<float>::quiet_NaN()
+                              : kind == 1 ? std::numeric_limits<float>::infinity()
+                              : kind == 2 ? -1.0f
+                                          : static_cast<float>(rng.uniform(0.1, 6.5));
+    }
+  }
+  for (const cv::Mat& depth : {mm, m}) {
+    DepthLookup lookup;
+    lookup.reset(depth, intrinsics(16, 12, 10.0), {32, 24}, 0.2, 6.0);
+    for (int stride : {1, 3, 4}) EXPECT_EQ(lookup.hasValid(stride), lookup.countValid(stride) > 0);
+    for (int y = -1; y <= 24; y += 3) {
+      for (int x = -1; x <= 32; x += 3) {
+        const cv::Point2f point(static_cast<float>(x), static_cast<float>(y));
+        const cv::Point pixel = lookup.toDepthPixel(point);
+        std::vector<float> samples;
+        for (int row = pixel.y - 2; row <= pixel.y + 2; ++row) {
+          for (int col = pixel.x - 2; col <= pixel.x + 2; ++col) {
+            if (!std::isnan(lookup.depthAt(col, row))) samples.push_back(lookup.depthAt(col, row));
+          }
+        }
+        const float median = lookup.medianAround(point, 2);
+        if (samples.empty()) {
+          EXPECT_TRUE(std::isnan(median));
+        } else {
+          std::sort(samples.begin(), samples.end());
+          EXPECT_EQ(median, samples[samples.size() / 2]) << x << " " << y;
+        }
+      }
+    }
+  }
+  cv::Mat none(4, 4, CV_16UC1, cv::Scalar(0));
+  DepthLookup lookup;
+  lookup.reset(none, intrinsics(4, 4, 10.0), {4, 4}, 0.2, 6.0);
+  EXPECT_FALSE(lookup.hasValid(1));
+  EXPECT_FALSE(DepthLookup().hasValid(1));
 }
 
 TEST(DepthLookup, RejectsOtherTypesAndMismatchedIntrinsics) {
