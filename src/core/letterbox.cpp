@@ -165,14 +165,25 @@ const Letterbox& Preprocessor::run(const cv::Mat& image, ColorOrder order, int i
   for (int channel = 0; channel < 3; ++channel) {
     planes[channel] = blob.ptr<float>() + channel * plane_size;
   }
+  // One pass per row, all three planes from each pixel's bytes (three passes each read the row
+  // again).
+  const float* lut0 = value_lut_[0].data();
+  const float* lut1 = value_lut_[1].data();
+  const float* lut2 = value_lut_[2].data();
   for (int y = 0; y < input_size; ++y) {
     const uchar* row = resized->ptr<uchar>(y);
     const size_t offset = static_cast<size_t>(y) * input_size;
-    for (int channel = 0; channel < 3; ++channel) {
-      const float* lut = value_lut_[channel].data();
-      const uchar* source = row + source_channel[channel];
-      float* out = planes[channel] + offset;
-      for (int x = 0; x < input_size; ++x) out[x] = lut[source[x * channels]];
+    float* out0 = planes[0] + offset;
+    float* out1 = planes[1] + offset;
+    float* out2 = planes[2] + offset;
+    const uchar* source0 = row + source_channel[0];
+    const uchar* source1 = row + source_channel[1];
+    const uchar* source2 = row + source_channel[2];
+    for (int x = 0; x < input_size; ++x) {
+      const int at = x * channels;
+      out0[x] = lut0[source0[at]];
+      out1[x] = lut1[source1[at]];
+      out2[x] = lut2[source2[at]];
     }
   }
   return letterbox_;
