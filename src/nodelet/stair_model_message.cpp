@@ -47,12 +47,17 @@ double surfaceFraction(const cv::Mat& class_mask) {
   if (class_mask.empty()) {
     return 0.0;
   }
+  // The two classes are adjacent values: one unsigned comparison per pixel, which vectorizes
+  // (the two comparisons with || did not).
+  static_assert(stairnet::kTread == stairnet::kRiser + 1, "surface classes must be adjacent");
   std::size_t surface = 0;
   for (int row = 0; row < class_mask.rows; ++row) {
     const std::uint8_t* classes = class_mask.ptr<std::uint8_t>(row);
+    std::uint32_t row_surface = 0;
     for (int col = 0; col < class_mask.cols; ++col) {
-      surface += classes[col] == stairnet::kRiser || classes[col] == stairnet::kTread;
+      row_surface += static_cast<std::uint8_t>(classes[col] - stairnet::kRiser) <= 1 ? 1u : 0u;
     }
+    surface += row_surface;
   }
   return static_cast<double>(surface) / class_mask.total();
 }
