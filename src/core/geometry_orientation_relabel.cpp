@@ -114,7 +114,7 @@ bool OrientationRelabeler::vote(const cv::Mat& depth, float depth_scale,
   // the cost of all of them.
   const float toward_other[2] = {-1.0f, 1.0f};  // treads move on vertical votes, risers on
                                                 // horizontal ones
-  const int sparse_mask = (1 << (gridShift(params_.grid) + 2)) - 1;
+  const int sparse_mask = (1 << (gridShift(params_.grid) + 3)) - 1;
   bool worth_it = false;
   for (int s = 0; s < 2 && !worth_it; ++s) {
     int sampled = 0, against = 0;
