@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "stairnet/class_mask.hpp"
 #include "stairnet/geometry/depth_tolerance.hpp"
 
 namespace stairnet {
@@ -123,7 +124,7 @@ bool OrientationRelabeler::vote(const cv::Mat& depth, float depth_scale,
       ++sampled;
       against += toward_other[s] * verdictAt(sampler, params_, up_camera, pixel) > 0.0f;
     }
-    worth_it = against > 0 && against >= params_.min_moved_share * static_cast<float>(sampled);
+    worth_it = against > 0 && against >= params_.sparse_min_against * static_cast<float>(sampled);
   }
   if (!worth_it) return false;
 
@@ -167,43 +168,62 @@ void OrientationRelabeler::relabel(const cv::Mat& depth, const PinholeIntrinsics
   cv::boxFilter(votes_, votes_, -1, window, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
   cv::boxFilter(decided_, decided_, -1, window, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
   const float min_count = params_.min_decided * static_cast<float>(window.area());
+  // Per cell, the class its points go to (decided once per cell, not per point).
+  verdict_.create(cells, CV_8UC1);
+  for (int row = 0; row < cells.height; ++row) {
+    const float* vote_row = votes_.ptr<float>(row);
+    const float* count_row = decided_.ptr<float>(row);
+    std::uint8_t* out = verdict_.ptr<std::uint8_t>(row);
+    for (int col = 0; col < cells.width; ++col) {
+      const float count = count_row[col];
+      const float needed = params_.min_vote * count;
+      out[col] = count < min_count          ? kBackground
+                 : vote_row[col] >= needed  ? kTread
+                 : -vote_row[col] >= needed ? kRiser
+                                            : kBackground;
+    }
+  }
 
-  const float toward_other[2] = {-1.0f, 1.0f};
+  // Treads move where the cell says riser, risers where it says tread.
+  const std::uint8_t other_class[2] = {kRiser, kTread};
   int moved[2] = {0, 0};
   for (int s = 0; s < 2; ++s) {
-    const SurfacePoints& set = *sets[s];
-    move_[s].assign(set.size(), 0);
-    for (std::size_t i = 0; i < set.size(); ++i) {
-      const int cell_row = set.pixels[i].y >> shift, cell_col = set.pixels[i].x >> shift;
-      if (cell_row >= cells.height || cell_col >= cells.width) continue;
-      const float count = decided_.at<float>(cell_row, cell_col);
-      if (count < min_count) continue;
-      if (toward_other[s] * votes_.at<float>(cell_row, cell_col) >= params_.min_vote * count) {
-        move_[s][i] = 1;
-        ++moved[s];
-      }
+    const std::vector<cv::Point>& pixels = sets[s]->pixels;
+    move_[s].resize(pixels.size());
+    std::uint8_t* move = move_[s].data();
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      // Pixels are inside the depth image (the estimator drops the others), so inside the grid.
+      const int cell_row = pixels[i].y >> shift, cell_col = pixels[i].x >> shift;
+      const bool moves = cell_row < cells.height && cell_col < cells.width &&
+                         verdict_.ptr<std::uint8_t>(cell_row)[cell_col] == other_class[s];
+      move[i] = moves;
+      moved[s] += moves;
     }
-    if (moved[s] < params_.min_moved_share * static_cast<float>(set.size())) {
-      std::fill(move_[s].begin(), move_[s].end(), 0);
-      moved[s] = 0;
-    }
+    if (moved[s] < params_.min_moved_share * static_cast<float>(pixels.size())) moved[s] = 0;
+  }
+  for (int s = 0; s < 2; ++s) {
+    if (moved[s] == 0) std::fill(move_[s].begin(), move_[s].end(), 0);
   }
   moved_to_riser_ = moved[0];
   moved_to_tread_ = moved[1];
   if (moved[0] == 0 && moved[1] == 0) return;
 
-  // Each new set: its kept points merged in raster order with the other set's moved points.
+  // Each new set: its kept points merged in raster order with the other set's moved points,
+  // written through raw pointers into buffers kept between frames.
   for (int s = 0; s < 2; ++s) {
     const SurfacePoints& own = *sets[s];
     const SurfacePoints& other = *sets[1 - s];
-    const std::vector<std::uint8_t>& own_moved = move_[s];
-    const std::vector<std::uint8_t>& other_moved = move_[1 - s];
+    const std::uint8_t* own_moved = move_[s].data();
+    const std::uint8_t* other_moved = move_[1 - s].data();
     SurfacePoints& out = merged_[s];
-    out.clear();
     out.origin = own.origin;
-    out.points.reserve(own.size() + static_cast<std::size_t>(moved[1 - s]));
-    out.pixels.reserve(own.size() + static_cast<std::size_t>(moved[1 - s]));
-    std::size_t i = 0, j = 0;
+    const std::size_t total =
+        own.size() - static_cast<std::size_t>(moved[s]) + static_cast<std::size_t>(moved[1 - s]);
+    out.points.resize(total);
+    out.pixels.resize(total);
+    Eigen::Vector3f* points = out.points.data();
+    cv::Point* pixels = out.pixels.data();
+    std::size_t i = 0, j = 0, k = 0;
     while (true) {
       while (i < own.size() && own_moved[i]) ++i;
       while (j < other.size() && !other_moved[j]) ++j;
@@ -212,9 +232,10 @@ void OrientationRelabeler::relabel(const cv::Mat& depth, const PinholeIntrinsics
           i >= own.size() || (j < other.size() && rasterBefore(other.pixels[j], own.pixels[i]));
       const SurfacePoints& from = take_other ? other : own;
       std::size_t& index = take_other ? j : i;
-      out.points.push_back(from.points[index]);
-      out.pixels.push_back(from.pixels[index]);
+      points[k] = from.points[index];
+      pixels[k] = from.pixels[index];
       ++index;
+      ++k;
     }
   }
   for (int s = 0; s < 2; ++s) {

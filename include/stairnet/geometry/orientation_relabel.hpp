@@ -36,6 +36,10 @@ struct OrientationRelabelParams {
   // points are noise and edges, the network's gross errors (a flight labelled riser, the
   // treads of a dark flight labelled riser) contradict it on a large share.
   float min_moved_share = 0.05f;
+  // A sparse pass (every 8th grid cell each way) goes first: the full votes are cast only where
+  // at least this share of its samples of one class votes for the other. Raw votes disagree more
+  // than pooled ones, so this lies above min_moved_share.
+  float sparse_min_against = 0.10f;
 };
 
 // Moves points between the tread and riser sets where the depth clearly shows the other
@@ -70,6 +74,7 @@ class OrientationRelabeler {
   OrientationRelabelParams params_;
   cv::Mat votes_;    // per grid cell: +1 horizontal, -1 vertical, 0 none; then pooled
   cv::Mat decided_;  // per grid cell: 1 where it voted; then pooled
+  cv::Mat verdict_;  // per grid cell: the SurfaceClass its points take (kBackground: keep)
   std::vector<std::uint8_t> move_[2];
   SurfacePoints merged_[2];
   int moved_to_riser_ = 0;
