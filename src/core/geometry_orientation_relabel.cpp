@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "stairnet/class_mask.hpp"
+#include "stairnet/depth_pixel.hpp"
 #include "stairnet/geometry/depth_tolerance.hpp"
 
 namespace stairnet {
@@ -24,11 +25,11 @@ bool rasterBefore(const cv::Point& a, const cv::Point& b) {
   return a.y < b.y || (a.y == b.y && a.x < b.x);
 }
 
-// Reads depth in metres from one image type; NaN-free: false where there is no depth.
+// Reads one depth image type (CV_16UC1 millimetres, CV_32FC1 metres); false where there is no
+// depth.
 template <typename DepthT>
 struct DepthSampler {
   const cv::Mat& depth;
-  float scale;  // to metres
   float inverse_fx, inverse_fy, cx, cy;
 
   // The camera-frame point at (col, row) from the mean depth of its row's three pixels.
@@ -38,9 +39,8 @@ struct DepthSampler {
     float sum = 0.0f;
     int count = 0;
     for (int c = col - 1; c <= col + 1; ++c) {
-      const float z = static_cast<float>(line[c]) * scale;
-      // The negated comparison also rejects NaN.
-      if (z > 0.0f && z < 1e6f) {
+      const float z = depthValueMetres(line[c]);
+      if (isValidDepth(z)) {
         sum += z;
         ++count;
       }
@@ -99,16 +99,12 @@ float verdictAt(const DepthSampler<DepthT>& sampler, const OrientationRelabelPar
 }  // namespace
 
 template <typename DepthT>
-bool OrientationRelabeler::vote(const cv::Mat& depth, float depth_scale,
-                                const PinholeIntrinsics& intrinsics,
+bool OrientationRelabeler::vote(const cv::Mat& depth, const PinholeIntrinsics& intrinsics,
                                 const Eigen::Isometry3d& target_from_camera,
                                 const Eigen::Vector3d& up, SurfacePoints* const sets[2]) {
-  const DepthSampler<DepthT> sampler{depth,
-                                     depth_scale,
-                                     static_cast<float>(1.0 / intrinsics.fx),
-                                     static_cast<float>(1.0 / intrinsics.fy),
-                                     static_cast<float>(intrinsics.cx),
-                                     static_cast<float>(intrinsics.cy)};
+  const DepthSampler<DepthT> sampler{
+      depth, static_cast<float>(1.0 / intrinsics.fx), static_cast<float>(1.0 / intrinsics.fy),
+      static_cast<float>(intrinsics.cx), static_cast<float>(intrinsics.cy)};
   // The chord's direction in the target frame is only needed against up: up in the camera frame.
   const Eigen::Vector3f up_camera = (target_from_camera.linear().transpose() * up).cast<float>();
   // Most frames need nothing moved: a sparse sample of the votes shows that for a fraction of
@@ -156,10 +152,9 @@ void OrientationRelabeler::relabel(const cv::Mat& depth, const PinholeIntrinsics
   if (depth.empty() || (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)) return;
   if (treads.size() == 0 && risers.size() == 0) return;
   SurfacePoints* const sets[2] = {&treads, &risers};
-  const bool voted =
-      depth.type() == CV_16UC1
-          ? vote<std::uint16_t>(depth, 0.001f, intrinsics, target_from_camera, up, sets)
-          : vote<float>(depth, 1.0f, intrinsics, target_from_camera, up, sets);
+  const bool voted = depth.type() == CV_16UC1
+                         ? vote<std::uint16_t>(depth, intrinsics, target_from_camera, up, sets)
+                         : vote<float>(depth, intrinsics, target_from_camera, up, sets);
   if (!voted) return;
   const int shift = gridShift(params_.grid);
   const cv::Size cells = votes_.size();

@@ -18,10 +18,6 @@ std::string sizeText(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
 
-// stairnet::depthMetres for a known pixel type, without its per-pixel type and bounds checks.
-float metres(std::uint16_t millimetres) { return 0.001f * millimetres; }
-float metres(float value) { return value; }
-
 // Calls visit(z) for the valid depths in rows [row_begin, row_end] x cols [col_begin, col_end]
 // (clipped to the image) in row-major order, as depthAt would accept them, until it returns
 // false.
@@ -35,12 +31,25 @@ void visitValid(const cv::Mat& depth, int row_begin, int row_end, int col_begin,
   for (int row = row_begin; row <= row_end; row += stride) {
     const Pixel* pixels = depth.ptr<Pixel>(row);
     for (int col = col_begin; col <= col_end; col += stride) {
-      const float z = metres(pixels[col]);
-      // depthMetres' validity, then the range (the negated comparisons also reject NaN).
-      if (!(z > 0.0f && z <= std::numeric_limits<float>::max())) continue;
-      if (!(z >= min_depth && z <= max_depth)) continue;
+      const float z = stairnet::depthValueMetres(pixels[col]);
+      // depthMetres' validity, then the range (the negated comparison also rejects NaN).
+      if (!stairnet::isValidDepth(z) || !(z >= min_depth && z <= max_depth)) continue;
       if (!visit(z)) return;
     }
+  }
+}
+
+// visitValid for the image's pixel type (the lookup holds CV_16UC1 millimetres or CV_32FC1
+// metres).
+template <typename Visit>
+void visitValidDepths(const cv::Mat& depth, int row_begin, int row_end, int col_begin, int col_end,
+                      int stride, double min_depth, double max_depth, Visit visit) {
+  if (depth.type() == CV_16UC1) {
+    visitValid<std::uint16_t>(depth, row_begin, row_end, col_begin, col_end, stride, min_depth,
+                              max_depth, visit);
+  } else {
+    visitValid<float>(depth, row_begin, row_end, col_begin, col_end, stride, min_depth, max_depth,
+                      visit);
   }
 }
 
@@ -90,13 +99,8 @@ void DepthLookup::collectWindow(cv::Point center, int radius) const {
     samples_.push_back(z);
     return true;
   };
-  if (depth_.type() == CV_16UC1) {
-    visitValid<std::uint16_t>(depth_, center.y - radius, center.y + radius, center.x - radius,
-                              center.x + radius, 1, min_depth_, max_depth_, keep);
-  } else {
-    visitValid<float>(depth_, center.y - radius, center.y + radius, center.x - radius,
-                      center.x + radius, 1, min_depth_, max_depth_, keep);
-  }
+  visitValidDepths(depth_, center.y - radius, center.y + radius, center.x - radius,
+                   center.x + radius, 1, min_depth_, max_depth_, keep);
 }
 
 float DepthLookup::takeMedian() const {
@@ -148,13 +152,8 @@ bool DepthLookup::hasValid(int stride) const {
     found = true;
     return false;
   };
-  if (depth_.type() == CV_16UC1) {
-    visitValid<std::uint16_t>(depth_, 0, depth_.rows - 1, 0, depth_.cols - 1, stride, min_depth_,
-                              max_depth_, stop);
-  } else {
-    visitValid<float>(depth_, 0, depth_.rows - 1, 0, depth_.cols - 1, stride, min_depth_,
-                      max_depth_, stop);
-  }
+  visitValidDepths(depth_, 0, depth_.rows - 1, 0, depth_.cols - 1, stride, min_depth_, max_depth_,
+                   stop);
   return found;
 }
 

@@ -67,7 +67,7 @@ class OrientationRelabeler {
   // Fills votes_ and decided_; false (nothing voted) when a sparse sample of the votes already
   // shows that neither class would move.
   template <typename DepthT>
-  bool vote(const cv::Mat& depth, float depth_scale, const PinholeIntrinsics& intrinsics,
+  bool vote(const cv::Mat& depth, const PinholeIntrinsics& intrinsics,
             const Eigen::Isometry3d& target_from_camera, const Eigen::Vector3d& up,
             SurfacePoints* const sets[2]);
 
