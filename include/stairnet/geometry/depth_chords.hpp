@@ -86,10 +86,11 @@ struct DepthSampler {
 
   // The chord between the points k pixels either side of pixel along (du, dv) in `out`; false
   // where a neighbour has no depth or an edge lies between them: the centre's point leaves the
-  // chord (beyond the depth noise, or bent by more than about 20 degrees), or, at a depth jump,
-  // one half of the chord is more than twice the other.
+  // chord (beyond the depth noise, or bent by more than about 20 degrees and by more than
+  // `bend_noise` metres, the noise of a short chord's points), or, at a depth jump, one half of
+  // the chord is more than twice the other.
   bool chord(int col, int row, int du, int dv, const Eigen::Vector3f& centre, Eigen::Vector3f& out,
-             int half_width = 1) const {
+             int half_width = 1, float bend_noise = 0.0f) const {
     Eigen::Vector3f a, b;
     if (!point(col - du, row - dv, a, half_width) || !point(col + du, row + dv, b, half_width)) {
       return false;
@@ -102,7 +103,8 @@ struct DepthSampler {
     const float near_half = offset.norm();
     const float far_half = (a - centre).norm();
     const float tolerance = static_cast<float>(planeTolerance(centre.squaredNorm()));
-    return off_line <= tolerance && off_line <= 0.18f * std::sqrt(length_squared) &&
+    return off_line <= tolerance &&
+           off_line <= std::max(0.18f * std::sqrt(length_squared), bend_noise) &&
            near_half <= 2.0f * far_half && far_half <= 2.0f * near_half;
   }
 };
@@ -121,15 +123,15 @@ struct ChordVoteThresholds {
 template <typename DepthT>
 float chordVerdict(const DepthSampler<DepthT>& sampler, const ChordVoteThresholds& thresholds,
                    const Eigen::Vector3f& up_camera, int col, int row, int k,
-                   const Eigen::Vector3f& centre, int half_width = 1) {
+                   const Eigen::Vector3f& centre, int half_width = 1, float bend_noise = 0.0f) {
   Eigen::Vector3f down_chord;
-  if (!sampler.chord(col, row, 0, k, centre, down_chord, half_width)) return 0.0f;
+  if (!sampler.chord(col, row, 0, k, centre, down_chord, half_width, bend_noise)) return 0.0f;
   const float vertical = std::abs(down_chord.dot(up_camera)) / down_chord.norm();
   if (vertical <= thresholds.tread_max_vertical) return 1.0f;
   if (vertical < thresholds.riser_min_vertical) return 0.0f;
   // A riser faces the camera; a vertical surface seen edge-on is a side wall or a stringer.
   Eigen::Vector3f across_chord;
-  if (!sampler.chord(col, row, k, 0, centre, across_chord)) return 0.0f;
+  if (!sampler.chord(col, row, k, 0, centre, across_chord, 1, bend_noise)) return 0.0f;
   const Eigen::Vector3f normal = down_chord.cross(across_chord);
   const float norm = normal.norm() * centre.norm();
   if (!(norm > 1e-12f) || std::abs(normal.dot(centre)) < thresholds.riser_min_facing * norm) {

@@ -27,6 +27,11 @@ struct DepthSurfaceParams {
   // wide, and averaging along them cuts the noise where it is largest.
   int half_width = 1;
   int max_half_width = 4;
+  // A chord whose centre leaves it by up to this many metres per square metre of range still
+  // votes, however short it is: about three sigma of the depth noise of its points (the
+  // D435's sigma is about 0.002 z^2), which would otherwise make most short riser chords look
+  // bent at an edge.
+  float bend_noise_per_m2 = 0.006f;
   ChordVoteThresholds thresholds;
   // Votes are pooled over a window of cells, wide and low (stair surfaces are wide strips in the
   // image): a cell is tread (riser) where at least min_decided of the window's cells voted and
@@ -36,6 +41,13 @@ struct DepthSurfaceParams {
   int window_cells_high = 3;
   float min_decided = 0.3f;
   float min_vote = 0.6f;
+  // A riser is at most a step high: a vertical surface that runs on, unbroken, over more than
+  // this height (metres) in a column of cells is a wall, a door or a cabinet's front and stays
+  // "other". The run breaks where the horizontal range jumps by more than wall_range_jump
+  // (metres, plus the depth noise): risers stacked above the camera touch in the image, a run
+  // apart in range.
+  float max_riser_height = 0.35f;
+  float wall_range_jump = 0.04f;
 };
 
 // Labels each pixel of an aligned depth image tread-like (horizontal), riser-like (vertical and
@@ -67,11 +79,15 @@ class DepthSurfaceClassifier {
            const Eigen::Vector3f& up_camera);
   template <typename DepthT>
   void spread(const cv::Mat& depth, cv::Mat& labels);
+  // Riser cells in unbroken vertical runs taller than max_riser_height become kBackground.
+  void dropWalls();
 
   DepthSurfaceParams params_;
   cv::Mat votes_;    // per cell: +1 horizontal, -1 vertical, 0 none; then pooled
   cv::Mat decided_;  // per cell: 1 where it voted; then pooled
   cv::Mat verdict_;  // per cell: the SurfaceClass its pixels take
+  cv::Mat height_;   // per cell: its centre's height above the camera (NaN without depth)
+  cv::Mat range_;    // per cell: its centre's horizontal distance from the camera
   std::string failure_;
   int tread_pixels_ = 0;
   int riser_pixels_ = 0;
