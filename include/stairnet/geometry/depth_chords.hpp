@@ -114,28 +114,46 @@ struct ChordVoteThresholds {
   float tread_max_vertical = 0.42f;
   float riser_min_vertical = 0.87f;
   float riser_min_facing = 0.5f;
+  // Above 0: a horizontal chord votes tread only where the surface's normal (the chord crossed
+  // with the one across) lies at least this close to up (|cos|): a wall holds horizontal lines
+  // too, and a side wall seen along its length shows them down an image column.
+  float tread_min_normal_up = 0.0f;
 };
 
 // +1 where the depth at pixel shows a horizontal surface, -1 a vertical one facing the camera,
 // 0 where it does not tell (no depth, an edge, an oblique or sideways surface). The chords span
 // k pixels either side, their ends the mean of 2 half_width + 1 pixels in a row; `centre` is the
-// pixel's point (DepthSampler::point).
+// pixel's point (DepthSampler::point). For a vertical one, `riser_normal` (when given) becomes
+// its unit horizontal normal.
 template <typename DepthT>
 float chordVerdict(const DepthSampler<DepthT>& sampler, const ChordVoteThresholds& thresholds,
                    const Eigen::Vector3f& up_camera, int col, int row, int k,
-                   const Eigen::Vector3f& centre, int half_width = 1, float bend_noise = 0.0f) {
+                   const Eigen::Vector3f& centre, int half_width = 1, float bend_noise = 0.0f,
+                   Eigen::Vector3f* riser_normal = nullptr) {
   Eigen::Vector3f down_chord;
   if (!sampler.chord(col, row, 0, k, centre, down_chord, half_width, bend_noise)) return 0.0f;
   const float vertical = std::abs(down_chord.dot(up_camera)) / down_chord.norm();
-  if (vertical <= thresholds.tread_max_vertical) return 1.0f;
-  if (vertical < thresholds.riser_min_vertical) return 0.0f;
-  // A riser faces the camera; a vertical surface seen edge-on is a side wall or a stringer.
+  const bool horizontal = vertical <= thresholds.tread_max_vertical;
+  if (horizontal && !(thresholds.tread_min_normal_up > 0.0f)) return 1.0f;
+  if (!horizontal && vertical < thresholds.riser_min_vertical) return 0.0f;
   Eigen::Vector3f across_chord;
   if (!sampler.chord(col, row, k, 0, centre, across_chord, 1, bend_noise)) return 0.0f;
   const Eigen::Vector3f normal = down_chord.cross(across_chord);
+  if (horizontal) {
+    const float normal_norm = normal.norm();
+    return normal_norm > 1e-12f &&
+                   std::abs(normal.dot(up_camera)) >= thresholds.tread_min_normal_up * normal_norm
+               ? 1.0f
+               : 0.0f;
+  }
+  // A riser faces the camera; a vertical surface seen edge-on is a side wall or a stringer.
   const float norm = normal.norm() * centre.norm();
   if (!(norm > 1e-12f) || std::abs(normal.dot(centre)) < thresholds.riser_min_facing * norm) {
     return 0.0f;
+  }
+  if (riser_normal) {
+    const Eigen::Vector3f level = normal - normal.dot(up_camera) * up_camera;
+    *riser_normal = level / std::max(level.norm(), 1e-12f);
   }
   return -1.0f;
 }

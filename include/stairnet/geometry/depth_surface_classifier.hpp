@@ -7,6 +7,7 @@
 
 #include "stairnet/camera_intrinsics.hpp"
 #include "stairnet/geometry/depth_chords.hpp"
+#include "stairnet/geometry/wall_vote_filter.hpp"
 
 namespace stairnet {
 
@@ -32,7 +33,9 @@ struct DepthSurfaceParams {
   // D435's sigma is about 0.002 z^2), which would otherwise make most short riser chords look
   // bent at an edge.
   float bend_noise_per_m2 = 0.006f;
-  ChordVoteThresholds thresholds;
+  // Treads also need a level normal (within about 25 degrees): the relabeler's one chord
+  // takes a side wall seen along its length for a floor.
+  ChordVoteThresholds thresholds{0.42f, 0.87f, 0.5f, 0.9f};
   // Votes are pooled over a window of cells, wide and low (stair surfaces are wide strips in the
   // image): a cell is tread (riser) where at least min_decided of the window's cells voted and
   // min_vote of those votes (net) are horizontal (vertical). Edges, holes and oblique or
@@ -41,13 +44,8 @@ struct DepthSurfaceParams {
   int window_cells_high = 3;
   float min_decided = 0.3f;
   float min_vote = 0.6f;
-  // A riser is at most a step high: a vertical surface that runs on, unbroken, over more than
-  // this height (metres) in a column of cells is a wall, a door or a cabinet's front and stays
-  // "other". The run breaks where the horizontal range jumps by more than wall_range_jump
-  // (metres, plus the depth noise): risers stacked above the camera touch in the image, a run
-  // apart in range.
-  float max_riser_height = 0.35f;
-  float wall_range_jump = 0.04f;
+  // Vertical surfaces taller than a step are walls, not risers (WallVoteFilter).
+  WallVoteFilterParams walls;
 };
 
 // Labels each pixel of an aligned depth image tread-like (horizontal), riser-like (vertical and
@@ -56,8 +54,12 @@ struct DepthSurfaceParams {
 // are not needed. Works at the depth image's own resolution. Buffers are kept between frames.
 class DepthSurfaceClassifier {
  public:
-  explicit DepthSurfaceClassifier(DepthSurfaceParams params = {}) : params_(params) {}
-  void setParams(const DepthSurfaceParams& params) { params_ = params; }
+  explicit DepthSurfaceClassifier(DepthSurfaceParams params = {})
+      : params_(params), wall_filter_(params.walls) {}
+  void setParams(const DepthSurfaceParams& params) {
+    params_ = params;
+    wall_filter_.setParams(params.walls);
+  }
   const DepthSurfaceParams& params() const { return params_; }
 
   // depth: CV_16UC1 mm or CV_32FC1 m with `intrinsics`; up_camera: the up direction in the
@@ -79,15 +81,14 @@ class DepthSurfaceClassifier {
            const Eigen::Vector3f& up_camera);
   template <typename DepthT>
   void spread(const cv::Mat& depth, cv::Mat& labels);
-  // Riser cells in unbroken vertical runs taller than max_riser_height become kBackground.
-  void dropWalls();
 
   DepthSurfaceParams params_;
   cv::Mat votes_;    // per cell: +1 horizontal, -1 vertical, 0 none; then pooled
   cv::Mat decided_;  // per cell: 1 where it voted; then pooled
   cv::Mat verdict_;  // per cell: the SurfaceClass its pixels take
-  cv::Mat height_;   // per cell: its centre's height above the camera (NaN without depth)
-  cv::Mat range_;    // per cell: its centre's horizontal distance from the camera
+  cv::Mat points_;   // per cell: its centre's point (CV_32FC3; z 0 without depth)
+  cv::Mat normals_;  // per riser cell: its horizontal normal (CV_32FC3)
+  WallVoteFilter wall_filter_;
   std::string failure_;
   int tread_pixels_ = 0;
   int riser_pixels_ = 0;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -28,17 +26,15 @@ int DepthSurfaceClassifier::vote(const cv::Mat& depth, const PinholeIntrinsics& 
   for (int cell_row = 0; cell_row < votes_.rows; ++cell_row) {
     float* vote_row = votes_.ptr<float>(cell_row);
     float* decided_row = decided_.ptr<float>(cell_row);
-    float* height_row = height_.ptr<float>(cell_row);
-    float* range_row = range_.ptr<float>(cell_row);
+    cv::Vec3f* point_row = points_.ptr<cv::Vec3f>(cell_row);
+    cv::Vec3f* normal_row = normals_.ptr<cv::Vec3f>(cell_row);
     const int row = (cell_row << shift) + half_cell;
     for (int cell_col = 0; cell_col < votes_.cols; ++cell_col) {
       const int col = (cell_col << shift) + half_cell;
       Eigen::Vector3f centre;
       if (!sampler.point(col, row, centre)) continue;
       ++with_depth;
-      const float height = up_camera.dot(centre);
-      height_row[cell_col] = height;
-      range_row[cell_col] = std::sqrt(std::max(centre.squaredNorm() - height * height, 0.0f));
+      point_row[cell_col] = cv::Vec3f(centre.x(), centre.y(), centre.z());
       const int k = std::min(
           max_offset,
           std::max(min_offset, static_cast<int>(std::lround(offset_per_metre * centre.z()))));
@@ -48,11 +44,13 @@ int DepthSurfaceClassifier::vote(const cv::Mat& depth, const PinholeIntrinsics& 
           std::max(min_half_width, static_cast<int>(std::lround(static_cast<float>(min_half_width) *
                                                                 range_factor))));
       const float bend_noise = params_.bend_noise_per_m2 * centre.z() * centre.z();
+      Eigen::Vector3f normal;
       const float verdict = chordVerdict(sampler, params_.thresholds, up_camera, col, row, k,
-                                         centre, half_width, bend_noise);
+                                         centre, half_width, bend_noise, &normal);
       if (verdict == 0.0f) continue;
       vote_row[cell_col] = verdict;
       decided_row[cell_col] = 1.0f;
+      if (verdict < 0.0f) normal_row[cell_col] = cv::Vec3f(normal.x(), normal.y(), normal.z());
     }
   }
   return with_depth;
@@ -78,39 +76,6 @@ void DepthSurfaceClassifier::spread(const cv::Mat& depth, cv::Mat& labels) {
   riser_pixels_ = counts[kRiser];
 }
 
-void DepthSurfaceClassifier::dropWalls() {
-  const float noise_per_m2 = params_.bend_noise_per_m2;
-  std::vector<int> run;
-  for (int col = 0; col < verdict_.cols; ++col) {
-    run.clear();
-    float low = 0.0f, high = 0.0f, last_range = 0.0f;
-    const auto close = [&]() {
-      if (high - low > params_.max_riser_height) {
-        for (const int row : run) verdict_.at<std::uint8_t>(row, col) = kBackground;
-      }
-      run.clear();
-    };
-    for (int row = 0; row < verdict_.rows; ++row) {
-      const float height = height_.at<float>(row, col);
-      const float range = range_.at<float>(row, col);
-      if (verdict_.at<std::uint8_t>(row, col) != kRiser || !std::isfinite(height)) {
-        close();
-        continue;
-      }
-      if (!run.empty() &&
-          std::abs(range - last_range) > params_.wall_range_jump + noise_per_m2 * range * range) {
-        close();
-      }
-      if (run.empty()) low = high = height;
-      low = std::min(low, height);
-      high = std::max(high, height);
-      last_range = range;
-      run.push_back(row);
-    }
-    close();
-  }
-}
-
 bool DepthSurfaceClassifier::classify(const cv::Mat& depth, const PinholeIntrinsics& intrinsics,
                                       const Eigen::Vector3d& up_camera, cv::Mat& labels) {
   failure_.clear();
@@ -134,10 +99,9 @@ bool DepthSurfaceClassifier::classify(const cv::Mat& depth, const PinholeIntrins
   const Eigen::Vector3f up = (up_camera / up_norm).cast<float>();
 
   resetVoteGrids(depth.size(), gridShift(params_.grid), votes_, decided_);
-  height_.create(votes_.size(), CV_32FC1);
-  height_.setTo(std::numeric_limits<float>::quiet_NaN());
-  range_.create(votes_.size(), CV_32FC1);
-  range_.setTo(0.0f);
+  points_.create(votes_.size(), CV_32FC3);
+  points_.setTo(cv::Scalar::all(0.0));
+  normals_.create(votes_.size(), CV_32FC3);
   const int with_depth = depth.type() == CV_16UC1 ? vote<std::uint16_t>(depth, intrinsics, up)
                                                   : vote<float>(depth, intrinsics, up);
   if (with_depth == 0) {
@@ -145,10 +109,10 @@ bool DepthSurfaceClassifier::classify(const cv::Mat& depth, const PinholeIntrins
     return false;
   }
 
+  wall_filter_.apply(votes_, points_, normals_, 1 << gridShift(params_.grid), intrinsics.fy, up);
   // Per cell, the class its points go to (decided once per cell, not per point).
   poolChordVotes(votes_, decided_, cv::Size(params_.window_cells_wide, params_.window_cells_high),
                  params_.min_decided, params_.min_vote, verdict_);
-  dropWalls();
   if (depth.type() == CV_16UC1) {
     spread<std::uint16_t>(depth, labels);
   } else {
