@@ -3,6 +3,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/StdVector>
 #include <opencv2/core.hpp>
 
 namespace stairnet {
@@ -44,6 +45,7 @@ class WallVoteFilter {
   WallVoteFilterParams params_;
   std::vector<int> parent_;
   std::vector<float> low_, high_;
+  std::vector<Eigen::Vector3f> normal_sum_;
 };
 
 }  // namespace stairnet

@@ -20,6 +20,7 @@ int WallVoteFilter::apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& 
   const auto cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   parent_.resize(cells);
   for (std::size_t i = 0; i < cells; ++i) parent_[i] = static_cast<int>(i);
+  normal_sum_.assign(cells, Eigen::Vector3f::Zero());
   const auto isRiser = [&](int row, int col) { return votes.at<float>(row, col) < 0.0f; };
   const auto point = [&](int row, int col) {
     const cv::Vec3f& p = points.at<cv::Vec3f>(row, col);
@@ -33,6 +34,12 @@ int WallVoteFilter::apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& 
   static constexpr int kOffsets[][2] = {{0, 1}, {0, 2},  {1, -2}, {1, -1}, {1, 0}, {1, 1},
                                         {1, 2}, {2, -2}, {2, -1}, {2, 0},  {2, 1}, {2, 2}};
   const float pixel_angle = static_cast<float>(cell_pixels / std::max(fy, 1.0));
+  for (int row = 0; row < rows; ++row) {
+    for (int col = 0; col < cols; ++col) {
+      if (isRiser(row, col))
+        normal_sum_[static_cast<std::size_t>(row * cols + col)] = normal(row, col);
+    }
+  }
   for (int row = 0; row < rows; ++row) {
     for (int col = 0; col < cols; ++col) {
       if (!isRiser(row, col)) continue;
@@ -50,8 +57,17 @@ int WallVoteFilter::apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& 
         const float cells_apart =
             static_cast<float>(std::max(std::abs(offset[0]), std::abs(offset[1])));
         if ((point(r, c) - p).norm() > 1.5f * cells_apart * spacing + noise) continue;
+        // Surfaces merge only where their mean normals agree too: near a corner the chords'
+        // normals turn smoothly from one surface to the other (a riser and the flight's open
+        // side, its stringer), and pairs alone would chain across it.
         const int a = find(row * cols + col), b = find(r * cols + c);
-        if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+        if (a == b) continue;
+        Eigen::Vector3f& sum_a = normal_sum_[static_cast<std::size_t>(a)];
+        Eigen::Vector3f& sum_b = normal_sum_[static_cast<std::size_t>(b)];
+        if (sum_a.dot(sum_b) < params_.min_normal_agreement * sum_a.norm() * sum_b.norm()) continue;
+        const int keep = std::min(a, b), gone = std::max(a, b);
+        parent_[static_cast<std::size_t>(gone)] = keep;
+        normal_sum_[static_cast<std::size_t>(keep)] = sum_a + sum_b;
       }
     }
   }
