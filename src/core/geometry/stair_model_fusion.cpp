@@ -7,10 +7,16 @@
 namespace stairnet {
 namespace {
 
+constexpr double kDepthTreadTiltDeg = 4.0;
+
 // The depth labels are the depth's own classes: the relabeler has nothing to correct there.
 StairModelParams depthEstimatorParams(StairModelParams params) {
   params.relabel_by_depth = false;
   params.pixel_stride = 0;
+  // The classifier's treads are level within about 25 degrees, so a ramp's surface passes it;
+  // cut by height into fragments it would make a flight. A tread fitted freely to the depth is
+  // level within a degree or two.
+  params.max_tread_tilt_deg = std::min(params.max_tread_tilt_deg, kDepthTreadTiltDeg);
   return params;
 }
 
@@ -122,6 +128,15 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
   from_depth.clouds = &depth_clouds_;
   if (params_.surface_source == SurfaceSource::kDepth) from_depth.lines = nullptr;
   depth_estimator_.estimate(from_depth, depth_estimate_);
+  if (!depthStairIsPlausible(depth_estimate_, params_) && !depth_clouds_.riser.empty()) {
+    // From the depth alone a piece of a side wall is as vertical as a riser, and the estimator
+    // takes the flight's climbing axis from its risers: a descending flight seen from above
+    // shows no riser of its own. Without the riser-like surfaces the treads' edges give the
+    // axis.
+    depth_clouds_.riser.clear();
+    depth_clouds_.riser_pixels.clear();
+    depth_estimator_.estimate(from_depth, depth_estimate_);
+  }
   if (!depthStairIsPlausible(depth_estimate_, params_)) {
     const bool gravity = depth_estimate_.gravity_aligned;
     depth_estimate_.clear();
