@@ -77,11 +77,16 @@ NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_co
   for (int i = 0; i < non_stair_count; ++i) {
     const std::uint64_t scene_seed =
         synth::deriveSeed(seed, static_cast<std::uint64_t>(i), kNonStairStream);
-    renderScene(synth::sampleNonStairScene(scene_seed, intrinsics), generator, frame);
+    const synth::SceneParameters parameters = synth::sampleNonStairScene(scene_seed, intrinsics);
+    const auto kind = static_cast<std::size_t>(parameters.kind);
+    renderScene(parameters, generator, frame);
     ++results.non_stair_scenes;
+    ++results.scenes_by_kind[kind];
     scoreSources(frame, intrinsics, pipeline, fusions, detection, results,
                  [&](std::size_t s, const StairEstimate& estimate) {
-                   results.false_stairs[s] += estimate.detected && estimate.step_count >= 1;
+                   const bool false_stair = estimate.detected && estimate.step_count >= 1;
+                   results.false_stairs[s] += false_stair;
+                   results.false_stairs_by_kind[s][kind] += false_stair;
                    results.false_drop_offs[s] += estimate.detected && estimate.drop_off;
                  });
   }
@@ -137,6 +142,17 @@ void printNonStairResults(const NonStairResults& results) {
                 surfaceSourceName(kEvaluatedSources[s]),
                 percent(results.false_stairs[s], results.non_stair_scenes),
                 results.non_stair_scenes);
+  }
+  // Which kinds of scene they come from.
+  for (std::size_t s = 0; s < kEvaluatedSources.size(); ++s) {
+    if (!results.evaluated[s] || results.false_stairs[s] == 0) continue;
+    std::printf("  false stairs %s by scene kind:", surfaceSourceName(kEvaluatedSources[s]));
+    for (std::size_t kind = 0; kind < results.scenes_by_kind.size(); ++kind) {
+      if (results.scenes_by_kind[kind] == 0) continue;
+      std::printf(" %s %d/%d", synth::sceneKindName(static_cast<synth::SceneKind>(kind)),
+                  results.false_stairs_by_kind[s][kind], results.scenes_by_kind[kind]);
+    }
+    std::printf("\n");
   }
   for (std::size_t s = 0; s < kEvaluatedSources.size(); ++s) {
     if (!results.evaluated[s]) continue;

@@ -27,6 +27,9 @@ struct NonStairResults {
   int single_step_scenes = 0;
   // Per kEvaluatedSources entry.
   std::array<int, 3> false_stairs{};     // non-stair scenes with a stair of >= 1 step
+  // The same per scene kind (synth::SceneKind: floor, ramp, furniture, wall, doorway).
+  std::array<std::array<int, 6>, 3> false_stairs_by_kind{};
+  std::array<int, 6> scenes_by_kind{};
   std::array<int, 3> false_drop_offs{};  // non-stair scenes with a drop-off
   std::array<int, 3> single_found{};     // single-step scenes with exactly one step
   std::array<bool, 3> evaluated{};       // network-dependent sources need the pipeline
