@@ -89,8 +89,13 @@ BENCHMARK(BM_StairModel640x480Descending)->Arg(1)->Arg(2)->Unit(benchmark::kMill
 // (StairModelFusion, surface_source fused: classifier, depth clouds at stride 2 and both
 // estimates), against BM_StairModel640x480's network surfaces alone.
 void BM_StairModel640x480Fused(benchmark::State& state) {
-  const GeometryFixture fixture(static_cast<int>(state.range(0)), false);
-  StairModelFusion fusion;
+  GeometryFixture fixture(static_cast<int>(state.range(0)), false);
+  // Gravity known (as the node has it from tf or the IMU): without it there is no depth stair.
+  fixture.observation.gravity = -Eigen::Vector3d::UnitZ();
+  fixture.observation.gravity_aligned = true;
+  StairModelParams params;
+  params.surface_source = SurfaceSource::kFused;
+  StairModelFusion fusion(params);
   StairEstimate estimate;
   fusion.estimate(fixture.observation, estimate);  // warm the buffers
   for (auto _ : state) {

@@ -8,6 +8,7 @@ namespace stairnet {
 namespace {
 
 constexpr double kDepthTreadTiltDeg = 4.0;
+constexpr int kMaxUnconfirmedSteps = 3;
 
 // The depth labels are the depth's own classes: the relabeler has nothing to correct there.
 StairModelParams depthEstimatorParams(StairModelParams params) {
@@ -17,6 +18,15 @@ StairModelParams depthEstimatorParams(StairModelParams params) {
   // cut by height into fragments it would make a flight. A tread fitted freely to the depth is
   // level within a degree or two.
   params.max_tread_tilt_deg = std::min(params.max_tread_tilt_deg, kDepthTreadTiltDeg);
+  return params;
+}
+
+// Fused, the network's treads must be level in the depth too: a ramp or a sloping seat the
+// network calls tread is tilted by more than the depth's tread limit.
+StairModelParams networkEstimatorParams(StairModelParams params) {
+  if (params.surface_source == SurfaceSource::kFused) {
+    params.max_tread_tilt_deg = std::min(params.max_tread_tilt_deg, kDepthTreadTiltDeg);
+  }
   return params;
 }
 
@@ -93,14 +103,14 @@ bool depthStairIsPlausible(const StairEstimate& estimate, const StairModelParams
 
 StairModelFusion::StairModelFusion(StairModelParams params)
     : params_(params),
-      network_estimator_(params),
+      network_estimator_(networkEstimatorParams(params)),
       depth_estimator_(depthEstimatorParams(params)),
       classifier_(params.depth_surfaces),
       depth_cloud_builder_(depthCloudParams(params)) {}
 
 void StairModelFusion::setParams(const StairModelParams& params) {
   params_ = params;
-  network_estimator_.setParams(params);
+  network_estimator_.setParams(networkEstimatorParams(params));
   depth_estimator_.setParams(depthEstimatorParams(params));
   classifier_.setParams(params.depth_surfaces);
   depth_cloud_builder_.setParams(depthCloudParams(params));
@@ -185,6 +195,16 @@ void StairModelFusion::estimate(const StairObservation& observation, StairEstima
   } else {
     estimate = network;
     if (estimate.detected) markEvidence(depth, EvidenceSource::kNetwork, estimate);
+    // A short stair of the network's (what a ramp, a seat or a shelf gives it) that the depth
+    // confirms nowhere needs the evidence a depth-only one needs: consistent rises and runs, or
+    // a curb's riser and tread. (Longer flights often have an end step off at 2-3 m.)
+    if (have_depth && estimate.detected && estimate.step_count > 0 &&
+        estimate.step_count <= kMaxUnconfirmedSteps && estimate.source != EvidenceSource::kBoth &&
+        !depthStairIsPlausible(estimate, params_)) {
+      const bool gravity = estimate.gravity_aligned;
+      estimate.clear();
+      estimate.gravity_aligned = gravity;
+    }
   }
   if (have_depth) findDropOff(observation, estimate);
 }
