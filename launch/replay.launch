@@ -33,5 +33,6 @@
     <remap from="/stairnet/tread_points" to="/$(arg name)/tread_points"/>
     <remap from="/stairnet/markers" to="/$(arg name)/markers"/>
     <remap from="/stairnet/footholds" to="/$(arg name)/footholds"/>
+    <remap from="/stairnet/step_labels" to="/$(arg name)/step_labels"/>
   </node>
 </launch>

@@ -70,7 +70,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-Xvfb "$DISPLAY" -screen 0 1280x800x24 -nolisten tcp >"$demo_dir/xvfb.log" 2>&1 &
+Xvfb "$DISPLAY" -screen 0 1600x900x24 -nolisten tcp >"$demo_dir/xvfb.log" 2>&1 &
 pids+=($!)
 rm -f "$out_dir"/frame_*.png "$out_dir"/rviz.png "$out_dir"/summary.txt
 # The shipped parameters, but clouds from every 4th depth pixel in both directions (RViz renders

@@ -45,6 +45,8 @@ NODE = "/stairnet"
 # the demo's own settings must not hide what the defaults do.
 DEFAULTS_NODE = "/stairnet_defaults"
 PLAYER = "/player"
+# The screenshot waits for this many frames in a row with steps.
+STEADY_FRAMES = 3
 
 
 def wall_wait(predicate, timeout, period=0.1):
@@ -170,8 +172,9 @@ def main():
     parser.add_argument("--frames", type=int, default=6, help="annotated frames to write")
     parser.add_argument("--display", default=os.environ.get("DISPLAY", ""),
                         help="X display of RViz for the screenshot (empty: none)")
-    parser.add_argument("--screenshot-at", type=float, default=0.6,
-                        help="take the screenshot at this fraction of the bag's duration")
+    parser.add_argument("--screenshot-at", type=float, default=0.8,
+                        help="take the screenshot from this fraction of the bag's duration on, "
+                        "once the last %d frames all had steps" % STEADY_FRAMES)
     parser.add_argument("--bag", required=True, help="the bag being played (for its length)")
     parser.add_argument("--sequence", default="",
                         help="the bag's generated sequence folder (ground truth for reference)")
@@ -206,7 +209,11 @@ def main():
     while node_running(PLAYER):
         with observer.lock:
             latest = observer.models[-1].header.stamp if observer.models else None
-        if args.display and not took_shot and latest is not None and latest >= shot_stamp:
+            recent = observer.models[-STEADY_FRAMES:]
+        # While a stair is in view: the overlay, clouds, labels and footholds are all shown.
+        steady = len(recent) == STEADY_FRAMES and all(m.step_count > 0 for m in recent)
+        if args.display and not took_shot and latest is not None and latest >= shot_stamp and \
+                steady:
             took_shot = screenshot(args.display, shot)
             if took_shot:
                 print("demo: RViz screenshot %s" % shot)

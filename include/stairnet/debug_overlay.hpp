@@ -28,6 +28,8 @@ class DebugOverlay {
   // The 3D stair model in words for the image's corner: "3 steps, rise 172 mm, run 281 mm";
   // "no steps" without steps, "rise -" / "run -" where a value is not measured (NaN).
   static std::string geometryText(unsigned step_count, double rise_m, double run_m);
+  // A length in whole millimetres ("172 mm"); "-" where it is not measured (NaN, infinite).
+  static std::string millimetresText(double metres);
 
   // `text` in white on a dark box in the top-left corner of `rgb` (CV_8UC3), scaled with the
   // image so that it stays readable; nothing outside the box changes.

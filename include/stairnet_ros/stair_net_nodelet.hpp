@@ -139,7 +139,7 @@ class StairNetNodelet : public nodelet::Nodelet {
   std::unique_ptr<image_transport::ImageTransport> image_transport_;
   std::unique_ptr<image_transport::ImageTransport> private_image_transport_;
   ros::Publisher model_pub_, tracked_pub_, markers_pub_, riser_pub_, tread_pub_;
-  ros::Publisher footholds_pub_;
+  ros::Publisher footholds_pub_, step_labels_pub_;
   image_transport::Publisher debug_pub_, depth_estimate_pub_;
 
   // Inputs (subscribed only while an output has subscribers).

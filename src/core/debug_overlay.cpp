@@ -84,14 +84,15 @@ void DebugOverlay::draw(const cv::Mat& image, stairnet::ColorOrder order, const 
   }
 }
 
+std::string DebugOverlay::millimetresText(double metres) {
+  return std::isfinite(metres) ? std::to_string(std::lround(metres * 1000.0)) + " mm"
+                               : std::string("-");
+}
+
 std::string DebugOverlay::geometryText(unsigned step_count, double rise_m, double run_m) {
   if (step_count == 0) return "no steps";
-  const auto millimetres = [](double metres) {
-    return std::isfinite(metres) ? std::to_string(std::lround(metres * 1000.0)) + " mm"
-                                 : std::string("-");
-  };
   return std::to_string(step_count) + (step_count == 1 ? " step" : " steps") + ", rise " +
-         millimetres(rise_m) + ", run " + millimetres(run_m);
+         millimetresText(rise_m) + ", run " + millimetresText(run_m);
 }
 
 void DebugOverlay::drawCornerText(const std::string& text, cv::Mat& rgb) {

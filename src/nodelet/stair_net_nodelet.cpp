@@ -21,6 +21,7 @@
 #include "stairnet_ros/input_checks.hpp"
 #include "stairnet_ros/limit_pairs.hpp"
 #include "stairnet_ros/parameter_reader.hpp"
+#include "stairnet_ros/step_label_markers.hpp"
 
 namespace stairnet_ros {
 namespace {
@@ -79,6 +80,7 @@ StairNetNodelet::~StairNetNodelet() {
   tracked_pub_.shutdown();
   markers_pub_.shutdown();
   footholds_pub_.shutdown();
+  step_labels_pub_.shutdown();
   riser_pub_.shutdown();
   tread_pub_.shutdown();
   debug_pub_.shutdown();
@@ -214,6 +216,8 @@ void StairNetNodelet::advertiseOutputs() {
   if (geometry_) {
     footholds_pub_ = private_nh.advertise<visualization_msgs::MarkerArray>("footholds", 5, connect,
                                                                            connect, alive_);
+    step_labels_pub_ = private_nh.advertise<visualization_msgs::MarkerArray>(
+        "step_labels", 5, connect, connect, alive_);
   }
   if (geometry_ && geometry_->params().track) {
     tracked_pub_ =
@@ -228,8 +232,9 @@ void StairNetNodelet::advertiseOutputs() {
 bool StairNetNodelet::anyOutputSubscribed() const {
   return model_pub_.getNumSubscribers() > 0 || tracked_pub_.getNumSubscribers() > 0 ||
          markers_pub_.getNumSubscribers() > 0 || footholds_pub_.getNumSubscribers() > 0 ||
-         riser_pub_.getNumSubscribers() > 0 || tread_pub_.getNumSubscribers() > 0 ||
-         debug_pub_.getNumSubscribers() > 0 || depth_estimate_pub_.getNumSubscribers() > 0;
+         step_labels_pub_.getNumSubscribers() > 0 || riser_pub_.getNumSubscribers() > 0 ||
+         tread_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0 ||
+         depth_estimate_pub_.getNumSubscribers() > 0;
 }
 
 void StairNetNodelet::connectCb() {
@@ -646,6 +651,11 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   if (tracked && tracked_pub_.getNumSubscribers() > 0) tracked_pub_.publish(tracked);
   if (markers) markers_pub_.publish(markers);
   if (footholds) footholds_pub_.publish(footholds);
+  if (with_depth && geometry_ && step_labels_pub_.getNumSubscribers() > 0) {
+    auto labels = boost::make_shared<visualization_msgs::MarkerArray>();
+    buildStepLabelMarkers(*model, tracked.get(), *labels);
+    step_labels_pub_.publish(labels);
+  }
   if (riser_cloud) riser_pub_.publish(riser_cloud);
   if (tread_cloud) tread_pub_.publish(tread_cloud);
   if (debug_image) debug_pub_.publish(debug_image);

@@ -7,8 +7,8 @@ image endpoints, markers follow the lines of their frame (DELETEALL first), the 
 counts match the clouds, and frames in = processed + dropped in the diagnostics. The 3D stair
 model: with the bag's tf the StairModel is in base_link (~target_frame) and gravity-aligned, the
 tracked model arrives with every frame in odom (~fixed_frame), a tracked stair has an id,
-geometry fields are finite and consistent wherever steps were found, and the geometry markers
-are in base_link / odom. With the bundled demo model also: stairs found in at least half of the
+geometry fields are finite and consistent wherever steps were found, the geometry markers
+are in base_link / odom, and ~step_labels name each step of both models (index, rise, run). With the bundled demo model also: stairs found in at least half of the
 frames and >= 95 % of riser/tread points on ground-truth riser/tread pixels."""
 
 import json
@@ -152,13 +152,15 @@ class StairNetBagTest(unittest.TestCase):
         published = set(topic for topic, _ in rospy.get_published_topics("/rgb_only"))
         for topic in ("stair_model", "debug_image"):
             self.assertIn("/rgb_only/" + topic, published)
-        for topic in ("markers", "riser_points", "tread_points", "tracked_stair_model"):
+        for topic in ("markers", "riser_points", "tread_points", "tracked_stair_model",
+                      "footholds", "step_labels"):
             self.assertNotIn("/rgb_only/" + topic, published, "needs depth")
 
     def test_2_bag_replay(self):
         models = rt.Collector("/%s/stair_model" % NODE, StairModel, queue_size=100)
         tracked = rt.Collector("/%s/tracked_stair_model" % NODE, StairModel, queue_size=100)
         markers = rt.Collector("/%s/markers" % NODE, MarkerArray, queue_size=100)
+        labels = rt.Collector("/%s/step_labels" % NODE, MarkerArray, queue_size=100)
         risers = rt.Collector("/%s/riser_points" % NODE, PointCloud2, queue_size=100)
         treads = rt.Collector("/%s/tread_points" % NODE, PointCloud2, queue_size=100)
         debug = rt.Collector("/%s/debug_image" % NODE, Image, queue_size=100)
@@ -196,7 +198,8 @@ class StairNetBagTest(unittest.TestCase):
         received = models.snapshot()
         # The last clouds and images may still be on their way (megabytes each).
         rt.wait_until(lambda: all(len(c.snapshot()) >= len(received)
-                                  for c in (tracked, markers, risers, treads, debug)), 20)
+                                  for c in (tracked, markers, labels, risers, treads,
+                                            debug)), 20)
         print("model %s: frames in %d, processed %d, dropped %d, rejected %d; %d StairModels" % (
             self.model_path, counts["frames in"], counts["frames processed"],
             counts["frames dropped"], counts["frames rejected"], len(received)))
@@ -213,6 +216,7 @@ class StairNetBagTest(unittest.TestCase):
         self.assertEqual(geometry.level, DiagnosticStatus.OK, geometry.message)
         self.assertIn("gravity from tf", geometry.message)
         self.check_markers(received, markers.snapshot())
+        self.check_step_labels(received, tracked.snapshot(), labels.snapshot())
         self.check_clouds(received, risers.snapshot(), RISER)
         self.check_clouds(received, treads.snapshot(), TREAD)
         self.check_debug_images(received, debug.snapshot())
@@ -354,17 +358,22 @@ class StairNetBagTest(unittest.TestCase):
         # the model: the early demo model's detections are noisy enough (a run of 0.36 m
         # instead of 0.22 m) that a frame may start a second track.
 
+    def cleared_array_model(self, array, by_stamp):
+        """A marker array's first marker (a DELETEALL, so that the markers of earlier frames
+        disappear) and the StairModel of its stamp."""
+        self.assertGreaterEqual(len(array.markers), 1)
+        first = array.markers[0]
+        self.assertEqual(first.action, Marker.DELETEALL)
+        model = by_stamp.get(first.header.stamp)
+        self.assertIsNotNone(model, "marker stamp matches no StairModel")
+        return first, model
+
     def check_markers(self, models, arrays):
         by_stamp = {model.header.stamp: model for model in models}
         self.assertEqual(len(arrays), len(models))
         blue, red = (0.0, 0.0, 1.0), (1.0, 0.0, 0.0)
         for array in arrays:
-            self.assertGreaterEqual(len(array.markers), 1)
-            first = array.markers[0]
-            # Lines of earlier frames disappear: every array starts by deleting all markers.
-            self.assertEqual(first.action, Marker.DELETEALL)
-            model = by_stamp.get(first.header.stamp)
-            self.assertIsNotNone(model, "marker stamp matches no StairModel")
+            first, model = self.cleared_array_model(array, by_stamp)
             lines_of = {"convex": 0, "concave": 0}
             for line in model.lines:
                 lines_of["convex" if line.type == StairLine.CONVEX else "concave"] += 1
@@ -396,6 +405,35 @@ class StairNetBagTest(unittest.TestCase):
             for ns in shown:
                 self.assertLessEqual(shown[ns], lines_of[ns])
             self.assertEqual(geometry_ids, {0, 1, 2, 10, 11, 12})
+
+    def check_step_labels(self, models, tracked, arrays):
+        """~step_labels: DELETEALL first, then per step of the frame's model (base_link) and of
+        its tracked model (odom) a text with its index, rise and run."""
+        by_stamp = {model.header.stamp: model for model in models}
+        tracked_by_stamp = {t.header.stamp: t for t in tracked}
+        self.assertEqual(len(arrays), len(models))
+
+        def millimetres(metres):
+            return "%d mm" % math.floor(metres * 1000.0 + 0.5) if finite(metres) else "-"
+        labelled = 0
+        for array in arrays:
+            first, model = self.cleared_array_model(array, by_stamp)
+            expected = {}
+            for ns, source, frame in (("step_labels", model, TARGET_FRAME),
+                                      ("tracked_step_labels",
+                                       tracked_by_stamp.get(first.header.stamp), FIXED_FRAME)):
+                for step in source.steps if source else []:
+                    expected[(ns, step.index)] = (frame, "step %d: rise %s, run %s" % (
+                        step.index, millimetres(step.rise), millimetres(step.run)))
+            shown = {}
+            for marker in array.markers[1:]:
+                self.assertEqual(marker.header.stamp, first.header.stamp)
+                self.assertEqual(marker.type, Marker.TEXT_VIEW_FACING)
+                self.assertEqual(marker.action, Marker.ADD)
+                shown[(marker.ns, marker.id)] = (marker.header.frame_id, marker.text)
+            self.assertEqual(shown, expected)
+            labelled += len(shown)
+        self.assertGreater(labelled, 0, "no step labels in the whole bag")
 
     def check_clouds(self, models, clouds, surface):
         by_stamp = {model.header.stamp: model for model in models}
