@@ -172,7 +172,7 @@ def main():
     parser.add_argument("--frames", type=int, default=6, help="annotated frames to write")
     parser.add_argument("--display", default=os.environ.get("DISPLAY", ""),
                         help="X display of RViz for the screenshot (empty: none)")
-    parser.add_argument("--screenshot-at", type=float, default=0.8,
+    parser.add_argument("--screenshot-at", type=float, default=0.9,
                         help="take the screenshot from this fraction of the bag's duration on, "
                         "once the last %d frames all had steps" % STEADY_FRAMES)
     parser.add_argument("--bag", required=True, help="the bag being played (for its length)")

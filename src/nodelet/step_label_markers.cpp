@@ -13,7 +13,7 @@ namespace {
 using visualization_msgs::Marker;
 
 // Text height (m): a third of a step's rise, so the labels of neighbouring steps stay apart.
-constexpr double kTextHeight = 0.05;
+constexpr double kTextHeight = 0.06;
 // Between a label's edge and the nosing (m).
 constexpr double kGap = 0.01;
 
@@ -69,9 +69,9 @@ void buildStepLabelMarkers(const StairModel& model, const StairModel* tracked,
   clear.action = Marker::DELETEALL;
   clear.pose.orientation.w = 1.0;
   markers.markers.push_back(clear);
-  appendLabels(model, "step_labels", true, color(1.0f, 0.75f, 0.3f, 1.0f), markers);
+  appendLabels(model, "step_labels", false, color(1.0f, 0.85f, 0.4f, 1.0f), markers);
   if (tracked)
-    appendLabels(*tracked, "tracked_step_labels", false, color(0.5f, 1.0f, 0.5f, 1.0f), markers);
+    appendLabels(*tracked, "tracked_step_labels", true, color(0.75f, 1.0f, 0.75f, 1.0f), markers);
 }
 
 }  // namespace stairnet_ros

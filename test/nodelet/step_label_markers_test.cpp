@@ -1,6 +1,5 @@
 #include "stairnet_ros/step_label_markers.hpp"
 
-#include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -72,17 +71,19 @@ TEST(StepLabelMarkers, ClearFirstThenOneLabelPerStepWithTheInputStamp) {
   }
   EXPECT_EQ(markers.markers[1].text, "step 0: rise 172 mm, run 281 mm");
   EXPECT_EQ(markers.markers[2].text, "step 1: rise 168 mm, run -");
-  // Centred on the nosing, just above it (over the tread's front edge).
+  // Centred on the nosing, just under it and a little in front (downstairs, -x): over the
+  // riser below it.
   for (int i = 0; i < 2; ++i) {
-    const geometry_msgs::Point& p = markers.markers[1 + i].pose.position;
-    EXPECT_NEAR(p.x, 0.281 * i, 1e-9);
-    EXPECT_NEAR(p.y, 0.0, 1e-9);
-    EXPECT_GT(p.z, 0.17 * i + 0.5 * markers.markers[1 + i].scale.z);
-    EXPECT_LT(p.z, 0.17 * i + markers.markers[1 + i].scale.z);
+    const Marker& label = markers.markers[1 + i];
+    EXPECT_LT(label.pose.position.x, 0.281 * i);
+    EXPECT_GT(label.pose.position.x, 0.281 * i - 0.05);
+    EXPECT_NEAR(label.pose.position.y, 0.0, 1e-9);
+    EXPECT_LT(label.pose.position.z, 0.17 * i - 0.5 * label.scale.z);
+    EXPECT_GT(label.pose.position.z, 0.17 * i - label.scale.z);
   }
 }
 
-TEST(StepLabelMarkers, TrackedStairInItsFrameBelowItsNosings) {
+TEST(StepLabelMarkers, TrackedStairInItsFrameAboveItsNosings) {
   const StairModel model = stair("base_link", 2, 0.0);
   // The tracked stair in odom, one step more, 2 m ahead.
   const StairModel tracked = stair("odom", 3, 2.0);
@@ -96,12 +97,11 @@ TEST(StepLabelMarkers, TrackedStairInItsFrameBelowItsNosings) {
     EXPECT_EQ(label.id, i);
     EXPECT_EQ(label.header.frame_id, "odom");
     EXPECT_EQ(label.header.stamp, kStamp);
-    // Under the nosing and a little in front of it (downstairs), over the riser below it.
+    // Centred on the nosing, just above it (over the tread's front edge).
+    EXPECT_NEAR(label.pose.position.x, 2.0 + 0.281 * i, 1e-9);
     EXPECT_NEAR(label.pose.position.y, 0.0, 1e-9);
-    EXPECT_LT(label.pose.position.x, 2.0 + 0.281 * i);
-    EXPECT_GT(label.pose.position.x, 2.0 + 0.281 * i - 0.05);
-    EXPECT_LT(label.pose.position.z, 0.17 * i - 0.5 * label.scale.z);
-    EXPECT_GT(label.pose.position.z, 0.17 * i - label.scale.z);
+    EXPECT_GT(label.pose.position.z, 0.17 * i + 0.5 * label.scale.z);
+    EXPECT_LT(label.pose.position.z, 0.17 * i + label.scale.z);
   }
   EXPECT_EQ(markers.markers[5].text, "step 2: rise 168 mm, run -");
 }
@@ -126,19 +126,26 @@ TEST(StepLabelMarkers, StepsWithoutANosingGetNoLabel) {
 }
 
 TEST(StepLabelMarkers, LiftedAlongTheStairsUpNotTheFramesZ) {
-  // A stair in a camera's optical frame: the stair frame's z (up) is the camera's -y.
+  // A stair in a camera's optical frame: the stair frame's z (up) is the camera's -y, its x
+  // (upstairs) the camera's z. Per frame the label goes down (+y) and towards the camera (-z).
   StairModel model = stair("camera_color_optical_frame", 1, 0.0);
-  model.stair_pose.orientation.w = std::sqrt(0.5);
-  model.stair_pose.orientation.x = std::sqrt(0.5);
+  model.stair_pose.orientation.w = 0.5;
+  model.stair_pose.orientation.x = 0.5;
+  model.stair_pose.orientation.y = -0.5;
+  model.stair_pose.orientation.z = 0.5;
   model.steps[0].nosing_start = point(-0.5, 0.0, 1.0);
   model.steps[0].nosing_end = point(0.5, 0.0, 1.0);
   visualization_msgs::MarkerArray markers;
-  buildStepLabelMarkers(model, nullptr, markers);
-  ASSERT_EQ(markers.markers.size(), 2u);
-  const geometry_msgs::Point& p = markers.markers[1].pose.position;
-  EXPECT_NEAR(p.x, 0.0, 1e-9);
-  EXPECT_LT(p.y, -0.5 * markers.markers[1].scale.z);
-  EXPECT_NEAR(p.z, 1.0, 1e-9);
+  buildStepLabelMarkers(model, &model, markers);
+  ASSERT_EQ(markers.markers.size(), 3u);
+  const geometry_msgs::Point& below = markers.markers[1].pose.position;
+  EXPECT_NEAR(below.x, 0.0, 1e-9);
+  EXPECT_GT(below.y, 0.5 * markers.markers[1].scale.z);
+  EXPECT_LT(below.z, 1.0);
+  const geometry_msgs::Point& above = markers.markers[2].pose.position;
+  EXPECT_NEAR(above.x, 0.0, 1e-9);
+  EXPECT_LT(above.y, -0.5 * markers.markers[2].scale.z);
+  EXPECT_NEAR(above.z, 1.0, 1e-9);
 }
 
 }  // namespace
