@@ -1,7 +1,9 @@
 #include "stairnet/synth/color_sensor.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "stairnet/synth/seeded_random.hpp"
@@ -38,6 +40,49 @@ void ColorSensor::apply(cv::Mat& bgr, double blur_sigma, double noise_sigma, std
                          cv::saturate_cast<std::uint8_t>(in[u][2] + sigma * n2));
     }
   }
+}
+
+void ColorSensor::applyBeforeNoise(cv::Mat& bgr, const CameraEffects& effects) {
+  const cv::Vec3f gains = effects.white_balance * static_cast<float>(effects.exposure);
+  if (gains != cv::Vec3f(1.0f, 1.0f, 1.0f) || effects.vignetting > 0.0) {
+    // One gain image: white balance and exposure, times 1 - vignetting * (r / r_corner)^2.
+    gain_.create(bgr.size(), CV_32FC3);
+    const float cx = 0.5f * static_cast<float>(bgr.cols - 1);
+    const float cy = 0.5f * static_cast<float>(bgr.rows - 1);
+    const float inv_corner = 1.0f / (cx * cx + cy * cy);
+    const auto vignetting = static_cast<float>(effects.vignetting);
+    for (int v = 0; v < bgr.rows; ++v) {
+      cv::Vec3f* row = gain_.ptr<cv::Vec3f>(v);
+      const float dy = static_cast<float>(v) - cy;
+      for (int u = 0; u < bgr.cols; ++u) {
+        const float dx = static_cast<float>(u) - cx;
+        row[u] = gains * (1.0f - vignetting * (dx * dx + dy * dy) * inv_corner);
+      }
+    }
+    cv::Mat image;
+    bgr.convertTo(image, CV_32FC3);
+    cv::multiply(image, gain_, image);
+    image.convertTo(bgr, CV_8UC3);
+  }
+  if (effects.motion_blur_px >= 1.0) {
+    // A line kernel of the smear's length and direction.
+    const int size = 2 * static_cast<int>(std::ceil(0.5 * effects.motion_blur_px)) + 1;
+    cv::Mat kernel = cv::Mat::zeros(size, size, CV_32F);
+    const double angle = effects.motion_blur_angle_deg * M_PI / 180.0;
+    const cv::Point2d centre(0.5 * (size - 1), 0.5 * (size - 1));
+    const cv::Point2d half(0.5 * effects.motion_blur_px * std::cos(angle),
+                           0.5 * effects.motion_blur_px * std::sin(angle));
+    cv::line(kernel, centre - half, centre + half, cv::Scalar(1.0), 1, cv::LINE_AA);
+    kernel /= cv::sum(kernel)[0];
+    cv::filter2D(bgr, blurred_, -1, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT);
+    blurred_.copyTo(bgr);
+  }
+}
+
+void ColorSensor::applyAfterNoise(cv::Mat& bgr, const CameraEffects& effects) {
+  if (effects.jpeg_quality <= 0) return;
+  cv::imencode(".jpg", bgr, jpeg_, {cv::IMWRITE_JPEG_QUALITY, std::min(100, effects.jpeg_quality)});
+  cv::imdecode(jpeg_, cv::IMREAD_COLOR, &bgr);
 }
 
 }  // namespace synth

@@ -9,7 +9,9 @@
 
 #include "stairnet/nearest_resize.hpp"
 #include "stairnet/synth/ground_truth_json.hpp"
+#include "stairnet/synth/non_stair_scenes.hpp"
 #include "stairnet/synth/output_files.hpp"
+#include "stairnet/synth/scene_sampler.hpp"
 #include "stairnet/synth/seeded_random.hpp"
 
 namespace stairnet {
@@ -119,15 +121,41 @@ std::uint64_t datasetSampleSeed(std::uint64_t seed, long long index) {
   return deriveSeed(seed, static_cast<std::uint64_t>(index), 7);
 }
 
+SceneParameters sampleDatasetScene(const DatasetOptions& options, long long index,
+                                   std::uint64_t& noise_seed) {
+  const std::uint64_t seed = datasetSampleSeed(options.seed, index);
+  noise_seed = deriveSeed(seed, 0, 2);
+  const PinholeIntrinsics intrinsics = d435iColorIntrinsics(options.camera_size);
+  const double pick = SeededRandom(deriveSeed(seed, 0, 41)).uniform01();
+  const bool negative = pick < options.negatives_fraction;
+  const bool single_step = !negative && pick < options.negatives_fraction + options.single_step_fraction;
+  if (!options.randomization) {
+    if (negative) return sampleNonStairScene(seed, intrinsics);
+    if (single_step) return sampleSingleStepScene(seed, intrinsics);
+    return sampleScene(seed, intrinsics);
+  }
+  const DomainRandomization& style = *options.randomization;
+  if (single_step) return sampleRandomizedScene(seed, intrinsics, style, singleStepRanges());
+  if (!negative) return sampleRandomizedScene(seed, intrinsics, style);
+  SceneParameters scene = sampleNonStairScene(seed, intrinsics);
+  SeededRandom random(deriveSeed(seed, 0, 32));
+  PosePreset preset = drawPosePreset(random, style);
+  // No flight to look down from: the top-landing preset becomes the legged robot's.
+  if (preset == PosePreset::kTopLanding) preset = PosePreset::kLeggedRobot;
+  randomizeLook(random, style, preset, scene);
+  return scene;
+}
+
 void generateDataset(const DatasetOptions& options,
                      const std::function<void(long long)>& progress) {
   DatasetWriter writer(options);
   FrameGenerator generator;
   SyntheticFrame frame;
-  const PinholeIntrinsics intrinsics = d435iColorIntrinsics(options.camera_size);
   for (long long i = 0; i < options.count; ++i) {
     const long long index = options.start_index + i;
-    generator.generate(datasetSampleSeed(options.seed, index), intrinsics, frame);
+    std::uint64_t noise_seed = 0;
+    const SceneParameters scene = sampleDatasetScene(options, index, noise_seed);
+    generator.generate(scene, noise_seed, frame);
     writer.writeSample(index, frame);
     if (progress) progress(i + 1);
   }

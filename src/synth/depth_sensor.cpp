@@ -20,8 +20,10 @@ void DepthSensor::simulate(const cv::Mat& clean_depth, const cv::Mat& clean_bgr,
   }
   const Eigen::Matrix3d camera_from_stair = view.stair_from_camera.linear().transpose();
   camera_normals_.resize(scene.faces.size());
+  dropouts_.resize(scene.faces.size());
   for (std::size_t f = 0; f < scene.faces.size(); ++f) {
     camera_normals_[f] = (camera_from_stair * scene.faces[f].normal).cast<float>();
+    dropouts_[f] = scene.materials[scene.faces[f].material].depth_dropout;
   }
   const PinholeIntrinsics& k = view.intrinsics;
   const int width = clean_depth.cols, height = clean_depth.rows;
@@ -38,6 +40,9 @@ void DepthSensor::simulate(const cv::Mat& clean_depth, const cv::Mat& clean_bgr,
   const auto grazing = static_cast<float>(settings.grazing_cosine);
   const auto inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
   const int shadow_span = std::max(0, settings.max_shadow_px) + 1;
+  const auto flying = static_cast<float>(settings.flying_pixels);
+  const auto step = static_cast<float>(settings.disparity_step_px);
+  const auto focal_baseline = static_cast<float>(settings.stereo_focal_baseline);
 
   for (int v = 0; v < height; ++v) {
     const float* z_row = clean_depth.ptr<float>(v);
@@ -57,18 +62,37 @@ void DepthSensor::simulate(const cv::Mat& clean_depth, const cv::Mat& clean_bgr,
       const float left = z_row[std::max(u - 1, 0)], right = z_row[std::min(u + 1, width - 1)];
       const float jump = std::max(std::max(std::fabs(left - z), std::fabs(right - z)),
                                   std::max(std::fabs(z_up[u] - z), std::fabs(z_down[u] - z)));
-      if (jump > threshold) continue;
       const float uniform = PixelNoise::unit(static_cast<std::uint32_t>(bits >> 32));
+      if (jump > threshold) {
+        // A flying pixel: the stereo match mixes the two sides of the edge.
+        if (uniform < flying) {
+          float other = left;
+          for (const float neighbour : {right, z_up[u], z_down[u]}) {
+            if (std::fabs(neighbour - z) > std::fabs(other - z)) other = neighbour;
+          }
+          const float mixed = z + PixelNoise::unit(static_cast<std::uint32_t>(bits)) * (other - z);
+          if (other > 0.0f && mixed >= min_range && mixed <= max_range) {
+            out[u] = static_cast<std::uint16_t>(std::lround(mixed * 1000.0f));
+          }
+        }
+        continue;
+      }
       if (uniform < speckle) continue;
       const float luminance = 0.114f * color[u][0] + 0.587f * color[u][1] + 0.299f * color[u][2];
       if (luminance < dark_level && uniform < speckle + dark_dropout) continue;
+      if (uniform < speckle + dropouts_[ids[u] - 1]) continue;
       const Eigen::Vector3f& normal = camera_normals_[ids[u] - 1];
       const float rx = (static_cast<float>(u) - static_cast<float>(k.cx)) * inv_fx;
       const float cosine = std::fabs(normal.x() * rx + normal.y() * ry + normal.z()) /
                            std::sqrt(rx * rx + ry * ry + 1.0f);
       if (cosine < grazing) continue;
       const float sigma = sigma_scale * z * z;
-      const float measured = z + sigma * PixelNoise::approxNormal(static_cast<std::uint32_t>(bits));
+      float measured = z + sigma * PixelNoise::approxNormal(static_cast<std::uint32_t>(bits));
+      if (step > 0.0f && measured > 0.0f) {
+        // Disparity focal_baseline / z, rounded to the matcher's subpixel step.
+        const float disparity = std::round(focal_baseline / (measured * step)) * step;
+        measured = disparity > 0.0f ? focal_baseline / disparity : 0.0f;
+      }
       if (measured < min_range || measured > max_range) continue;
       out[u] = static_cast<std::uint16_t>(std::lround(measured * 1000.0f));
     }

@@ -1,5 +1,7 @@
 #include "stairnet/synth/frame_generator.hpp"
 
+#include <algorithm>
+
 #include "stairnet/synth/scene_sampler.hpp"
 #include "stairnet/synth/seeded_random.hpp"
 
@@ -8,10 +10,14 @@ namespace synth {
 
 void FrameGenerator::generate(std::uint64_t seed, const PinholeIntrinsics& intrinsics,
                               SyntheticFrame& frame, const SceneRanges& ranges) {
-  const SceneParameters parameters = sampleScene(seed, intrinsics, ranges);
+  generate(sampleScene(seed, intrinsics, ranges), deriveSeed(seed, 0, 2), frame);
+}
+
+void FrameGenerator::generate(const SceneParameters& parameters, std::uint64_t noise_seed,
+                              SyntheticFrame& frame) {
   const Eigen::Isometry3d stair_from_base = stairFromBase(parameters);
   render(parameters, stair_from_base * baseFromCamera(parameters.camera), stair_from_base.inverse(),
-         deriveSeed(seed, 0, 2), frame);
+         noise_seed, frame);
 }
 
 void FrameGenerator::render(const SceneParameters& parameters,
@@ -36,13 +42,23 @@ void FrameGenerator::render(const SceneParameters& parameters,
     frame.clean_depth.convertTo(frame.depth_mm, CV_16U, 1000.0);
     return;
   }
+  const Appearance& look = parameters.appearance;
   DepthSensorSettings depth = depth_settings;
-  depth.noise_k = parameters.appearance.depth_noise_k;
+  depth.noise_k = look.depth_noise_k;
+  if (look.depth_artefacts.max_shadow_px >= 0) {
+    depth.max_shadow_px = look.depth_artefacts.max_shadow_px;
+  }
+  depth.flying_pixels = std::max(depth.flying_pixels, look.depth_artefacts.flying_pixels);
+  if (look.depth_artefacts.disparity_step_px > 0.0) {
+    depth.disparity_step_px = look.depth_artefacts.disparity_step_px;
+  }
   // The depth sensor looks at the noise-free image (dark patches), so it runs first.
   depth_sensor_.simulate(frame.clean_depth, frame.bgr, face_index_, scene_, frame.view, depth,
                          deriveSeed(noise_seed, 0, 3), frame.depth_mm);
-  color_sensor_.apply(frame.bgr, parameters.appearance.blur_sigma,
-                      parameters.appearance.rgb_noise_sigma, deriveSeed(noise_seed, 0, 4));
+  color_sensor_.applyBeforeNoise(frame.bgr, look.camera_effects);
+  color_sensor_.apply(frame.bgr, look.blur_sigma, look.rgb_noise_sigma,
+                      deriveSeed(noise_seed, 0, 4));
+  color_sensor_.applyAfterNoise(frame.bgr, look.camera_effects);
 }
 
 }  // namespace synth

@@ -121,6 +121,62 @@ void writeStairGeometry(JsonWriter& json, const StairGeometry& geometry) {
   json.endObject();
 }
 
+// Domain randomization's parameters (only in randomized scenes, so the base sampler's files
+// stay as they were).
+void writeRandomization(JsonWriter& json, const SceneParameters& p) {
+  const Appearance& look = p.appearance;
+  json.key("style").value(p.style);
+  json.key("pose").value(p.pose);
+  json.key("outdoor").value(p.outdoor);
+  json.key("sun_shadows").value(look.sun_shadows);
+  json.key("extra_materials").beginObject();
+  json.key("person");
+  writeMaterial(json, look.person);
+  json.key("shoe");
+  writeMaterial(json, look.shoe);
+  json.key("rail");
+  writeMaterial(json, look.rail);
+  json.key("trim");
+  writeMaterial(json, look.trim);
+  json.key("ceiling");
+  writeMaterial(json, look.separate_ceiling ? look.ceiling : look.walls);
+  json.endObject();
+  json.key("stair_wear").value(static_cast<double>(look.stair.wear));
+  json.key("trim_depth").value(look.trim_depth);
+  json.key("trim_height").value(look.trim_height);
+  const CameraEffects& camera = look.camera_effects;
+  json.key("camera_effects").beginObject();
+  json.key("exposure").value(camera.exposure);
+  json.key("white_balance_bgr")
+      .numbers(std::vector<double>{camera.white_balance[0], camera.white_balance[1],
+                                   camera.white_balance[2]});
+  json.key("vignetting").value(camera.vignetting);
+  json.key("motion_blur_px").value(camera.motion_blur_px);
+  json.key("motion_blur_angle_deg").value(camera.motion_blur_angle_deg);
+  json.key("jpeg_quality").value(camera.jpeg_quality);
+  json.endObject();
+  const DepthArtefacts& depth = look.depth_artefacts;
+  json.key("depth_artefacts").beginObject();
+  json.key("max_shadow_px").value(depth.max_shadow_px);
+  json.key("flying_pixels").value(depth.flying_pixels);
+  json.key("disparity_step_px").value(depth.disparity_step_px);
+  json.endObject();
+  static const char* const kOccluderNames[] = {"person", "shoe", "rail"};
+  json.key("occluders").beginArray();
+  for (const Occluder& box : p.occluders) {
+    json.beginObject();
+    json.key("kind").value(kOccluderNames[static_cast<int>(box.kind)]);
+    json.key("center_stair");
+    writeVector(json, box.center);
+    json.key("size");
+    writeVector(json, box.size);
+    json.key("yaw_deg").value(box.yaw_deg);
+    json.key("pitch_deg").value(box.pitch_deg);
+    json.endObject();
+  }
+  json.endArray();
+}
+
 void writeSceneParameters(JsonWriter& json, const SceneParameters& p) {
   const Appearance& look = p.appearance;
   json.beginObject();
@@ -174,6 +230,8 @@ void writeSceneParameters(JsonWriter& json, const SceneParameters& p) {
   }
   json.key("tiled_floor").value(look.floor.kind == MaterialKind::kTiles);
   json.endObject();
+  if (p.kind != SceneKind::kStair) json.key("kind").value(sceneKindName(p.kind));
+  if (!p.style.empty()) writeRandomization(json, p);
   json.endObject();
 }
 

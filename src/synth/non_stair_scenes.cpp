@@ -149,6 +149,10 @@ SceneParameters sampleNonStairScene(std::uint64_t seed, const PinholeIntrinsics&
 }
 
 SceneParameters sampleSingleStepScene(std::uint64_t seed, const PinholeIntrinsics& intrinsics) {
+  return sampleScene(seed, intrinsics, singleStepRanges());
+}
+
+SceneRanges singleStepRanges() {
   SceneRanges ranges;
   ranges.min_steps = 1;
   ranges.max_steps = 1;
@@ -156,7 +160,7 @@ SceneParameters sampleSingleStepScene(std::uint64_t seed, const PinholeIntrinsic
   ranges.max_rise = 0.22;
   ranges.max_distance = 3.0;
   ranges.probability_descending = 0.0;
-  return sampleScene(seed, intrinsics, ranges);
+  return ranges;
 }
 
 }  // namespace synth

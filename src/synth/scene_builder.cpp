@@ -43,6 +43,34 @@ void addBox(std::vector<Face>& faces, const Eigen::Vector3d& bottom_center,
   addRectangle(faces, base[0] + up, base[1] - base[0], base[3] - base[0], kBackground, 0, material);
 }
 
+// A box of any orientation (all six faces: a slanted handrail is seen from below too).
+void addOrientedBox(std::vector<Face>& faces, const Occluder& box) {
+  const Eigen::Matrix3d rotation =
+      (Eigen::AngleAxisd(box.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(box.pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()))
+          .toRotationMatrix();
+  const Eigen::Vector3d x = rotation.col(0) * box.size.x(), y = rotation.col(1) * box.size.y();
+  const Eigen::Vector3d z = rotation.col(2) * box.size.z();
+  const Eigen::Vector3d low = box.center - 0.5 * (x + y + z);  // corner at -x -y -z
+  const MaterialSlot material = box.kind == OccluderKind::kPerson ? kPersonMaterial
+                                : box.kind == OccluderKind::kShoe ? kShoeMaterial
+                                                                  : kRailMaterial;
+  // Each face's normal (a x b) points out of the box.
+  addRectangle(faces, low, y, x, kBackground, 0, material);          // -z
+  addRectangle(faces, low + z, x, y, kBackground, 0, material);      // +z
+  addRectangle(faces, low, x, z, kBackground, 0, material);          // -y
+  addRectangle(faces, low + y, z, x, kBackground, 0, material);      // +y
+  addRectangle(faces, low, z, y, kBackground, 0, material);          // -x
+  addRectangle(faces, low + x, y, z, kBackground, 0, material);      // +x
+}
+
+// Trims the face added last, if one was added since `count` faces.
+void setTrim(std::vector<Face>& faces, std::size_t count, double begin, double end) {
+  if (faces.size() == count) return;
+  faces.back().trim_begin = static_cast<float>(begin);
+  faces.back().trim_end = static_cast<float>(end);
+}
+
 }  // namespace
 
 void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& world_from_stair,
@@ -57,7 +85,9 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
 
   makeStairGeometry(shape, parameters.direction, world_from_stair, scene.geometry);
   const Appearance& look = parameters.appearance;
-  scene.materials = {look.stair, look.floor, look.walls, look.door, look.box};
+  scene.materials = {look.stair, look.floor, look.walls, look.door,
+                     look.box,   look.person, look.shoe,  look.rail,
+                     look.trim,  look.separate_ceiling ? look.ceiling : look.walls};
 
   std::vector<Face>& faces = scene.faces;
   faces.clear();
@@ -67,16 +97,24 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
     const double riser_x = layout.riserX(k);
     const double nosing_x = layout.nosingX(k);
     // Riser: normal -x (towards the approaching camera).
+    std::size_t count = faces.size();
     addRectangle(faces, {riser_x, half_width, layout.treadHeight(k - 1)}, across,
                  {0, 0, layout.riserTop(k) - layout.treadHeight(k - 1)}, kRiser, k, kStairMaterial);
+    if (look.trim_height > 0.0) {
+      setTrim(faces, count, layout.riserTop(k) - look.trim_height, layout.riserTop(k) + 1.0);
+    }
     // Tread: normal +z.
+    count = faces.size();
     addRectangle(faces, {nosing_x, half_width, top}, across, {layout.treadEndX(k) - nosing_x, 0, 0},
                  kTread, k, kStairMaterial);
+    if (look.trim_depth > 0.0) setTrim(faces, count, nosing_x - 1.0, nosing_x + look.trim_depth);
     if (thickness > 0.0) {
       // The overhanging board: its front and underside belong to the riser's side of the
       // nosing line, so they are labelled riser (their planes are in StepGeometry).
+      count = faces.size();
       addRectangle(faces, {nosing_x, half_width, top - thickness}, across, {0, 0, thickness},
                    kRiser, k, kStairMaterial);
+      if (look.trim_height > 0.0) setTrim(faces, count, top - 1.0, top + 1.0);
       addRectangle(faces, {nosing_x, half_width, top - thickness}, {shape.nosing, 0, 0}, across,
                    kRiser, k, kStairMaterial);
     }
@@ -116,7 +154,7 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
   addRectangle(faces, {x_min, room_half, floor_z}, {0, -room_width, 0}, {length, 0, 0}, kBackground,
                0, kFloorMaterial);
   addRectangle(faces, {x_min, room_half, ceiling_z}, {length, 0, 0}, {0, -room_width, 0},
-               kBackground, 0, kWallMaterial);
+               kBackground, 0, kCeilingMaterial);
   addRectangle(faces, {x_min, room_half, floor_z}, {length, 0, 0}, {0, 0, wall_height}, kBackground,
                0, kWallMaterial);
   addRectangle(faces, {x_min, -room_half, floor_z}, {0, 0, wall_height}, {length, 0, 0},
@@ -145,6 +183,7 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
   for (const BoxSpec& box : extra.furniture) {
     addBox(faces, box.bottom_center, box.size, box.yaw_deg * M_PI / 180.0, kBoxMaterial);
   }
+  for (const Occluder& occluder : parameters.occluders) addOrientedBox(faces, occluder);
   if (extra.ramp_deg > 0.0) {
     // The ramp across the room, then a level top to the far wall (its front face, towards the
     // camera, is where the level top ends above the floor: none, the ramp meets the floor).

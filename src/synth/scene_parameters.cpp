@@ -21,6 +21,22 @@ const char* materialName(MaterialKind kind) {
       return "tiles";
     case MaterialKind::kPaint:
       return "paint";
+    case MaterialKind::kGranite:
+      return "granite";
+    case MaterialKind::kTerrazzo:
+      return "terrazzo";
+    case MaterialKind::kGrating:
+      return "grating";
+    case MaterialKind::kRubber:
+      return "rubber";
+    case MaterialKind::kGrass:
+      return "grass";
+    case MaterialKind::kStripes:
+      return "stripes";
+    case MaterialKind::kMarble:
+      return "marble";
+    case MaterialKind::kBrick:
+      return "brick";
   }
   return "unknown";
 }
@@ -33,6 +49,10 @@ const char* lightingName(LightingLevel level) {
       return "dim";
     case LightingLevel::kDark:
       return "dark";
+    case LightingLevel::kSun:
+      return "sun";
+    case LightingLevel::kHeadlamp:
+      return "headlamp";
   }
   return "unknown";
 }

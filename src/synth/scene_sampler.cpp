@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stairnet/synth/randomized_appearance.hpp"
 #include "stairnet/synth/seeded_random.hpp"
 #include "stairnet/synth/stair_geometry.hpp"
 
@@ -26,6 +27,51 @@ cv::Vec3f jittered(SeededRandom& random, const cv::Vec3f& color, double amount) 
   }
   return out;
 }
+
+void sampleAppearance(SeededRandom& random, Appearance& look) {
+  static const MaterialKind kStairKinds[] = {MaterialKind::kWood, MaterialKind::kStone,
+                                             MaterialKind::kCarpet, MaterialKind::kConcrete,
+                                             MaterialKind::kTiles};
+  static const MaterialKind kFloorKinds[] = {MaterialKind::kTiles,    MaterialKind::kTiles,
+                                             MaterialKind::kConcrete, MaterialKind::kWood,
+                                             MaterialKind::kStone,    MaterialKind::kCarpet};
+  look.stair = sampleMaterial(random, kStairKinds[random.integer(0, 4)]);
+  look.floor = sampleMaterial(random, kFloorKinds[random.integer(0, 5)]);
+  look.walls =
+      sampleMaterial(random, random.chance(0.75) ? MaterialKind::kPaint : MaterialKind::kConcrete);
+  look.door =
+      sampleMaterial(random, random.chance(0.6) ? MaterialKind::kWood : MaterialKind::kPaint);
+  look.box =
+      sampleMaterial(random, random.chance(0.5) ? MaterialKind::kWood : MaterialKind::kPaint);
+  const double level = random.uniform01();
+  if (level < 0.5) {
+    look.lighting = LightingLevel::kAmbient;
+    look.ambient = random.uniform(0.4, 0.6);
+    look.diffuse = random.uniform(0.35, 0.6);
+    look.light_falloff = random.uniform(0.0, 0.01);
+    look.rgb_noise_sigma = random.uniform(1.0, 3.0);
+  } else if (level < 0.8) {
+    look.lighting = LightingLevel::kDim;
+    look.ambient = random.uniform(0.2, 0.32);
+    look.diffuse = random.uniform(0.2, 0.35);
+    look.light_falloff = random.uniform(0.01, 0.03);
+    look.rgb_noise_sigma = random.uniform(2.0, 5.0);
+  } else {
+    look.lighting = LightingLevel::kDark;
+    look.ambient = random.uniform(0.07, 0.13);
+    look.diffuse = random.uniform(0.08, 0.16);
+    look.light_falloff = random.uniform(0.03, 0.08);
+    look.rgb_noise_sigma = random.uniform(3.0, 8.0);
+  }
+  const double azimuth = random.uniform(-M_PI, M_PI);
+  const double elevation = random.uniform(30.0, 80.0) / kDegrees;
+  look.light_direction = {std::cos(elevation) * std::cos(azimuth),
+                          std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+  look.blur_sigma = random.uniform(0.3, 1.1);
+  look.depth_noise_k = random.uniform(1.5, 4.0);
+}
+
+}  // namespace
 
 MaterialSpec sampleMaterial(SeededRandom& random, MaterialKind kind) {
   MaterialSpec material;
@@ -78,54 +124,12 @@ MaterialSpec sampleMaterial(SeededRandom& random, MaterialKind kind) {
       material.secondary = scaled(material.color, random.uniform(0.85, 1.0));
       break;
     }
+    default:
+      sampleRandomizedMaterial(random, material);
+      break;
   }
   return material;
 }
-
-void sampleAppearance(SeededRandom& random, Appearance& look) {
-  static const MaterialKind kStairKinds[] = {MaterialKind::kWood, MaterialKind::kStone,
-                                             MaterialKind::kCarpet, MaterialKind::kConcrete,
-                                             MaterialKind::kTiles};
-  static const MaterialKind kFloorKinds[] = {MaterialKind::kTiles,    MaterialKind::kTiles,
-                                             MaterialKind::kConcrete, MaterialKind::kWood,
-                                             MaterialKind::kStone,    MaterialKind::kCarpet};
-  look.stair = sampleMaterial(random, kStairKinds[random.integer(0, 4)]);
-  look.floor = sampleMaterial(random, kFloorKinds[random.integer(0, 5)]);
-  look.walls =
-      sampleMaterial(random, random.chance(0.75) ? MaterialKind::kPaint : MaterialKind::kConcrete);
-  look.door =
-      sampleMaterial(random, random.chance(0.6) ? MaterialKind::kWood : MaterialKind::kPaint);
-  look.box =
-      sampleMaterial(random, random.chance(0.5) ? MaterialKind::kWood : MaterialKind::kPaint);
-  const double level = random.uniform01();
-  if (level < 0.5) {
-    look.lighting = LightingLevel::kAmbient;
-    look.ambient = random.uniform(0.4, 0.6);
-    look.diffuse = random.uniform(0.35, 0.6);
-    look.light_falloff = random.uniform(0.0, 0.01);
-    look.rgb_noise_sigma = random.uniform(1.0, 3.0);
-  } else if (level < 0.8) {
-    look.lighting = LightingLevel::kDim;
-    look.ambient = random.uniform(0.2, 0.32);
-    look.diffuse = random.uniform(0.2, 0.35);
-    look.light_falloff = random.uniform(0.01, 0.03);
-    look.rgb_noise_sigma = random.uniform(2.0, 5.0);
-  } else {
-    look.lighting = LightingLevel::kDark;
-    look.ambient = random.uniform(0.07, 0.13);
-    look.diffuse = random.uniform(0.08, 0.16);
-    look.light_falloff = random.uniform(0.03, 0.08);
-    look.rgb_noise_sigma = random.uniform(3.0, 8.0);
-  }
-  const double azimuth = random.uniform(-M_PI, M_PI);
-  const double elevation = random.uniform(30.0, 80.0) / kDegrees;
-  look.light_direction = {std::cos(elevation) * std::cos(azimuth),
-                          std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
-  look.blur_sigma = random.uniform(0.3, 1.1);
-  look.depth_noise_k = random.uniform(1.5, 4.0);
-}
-
-}  // namespace
 
 SceneParameters sampleScene(std::uint64_t seed, const PinholeIntrinsics& intrinsics,
                             const SceneRanges& ranges) {

@@ -2,11 +2,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
 
 #include "stairnet/letterbox.hpp"
+#include "stairnet/synth/domain_randomization.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 
 namespace stairnet {
@@ -27,6 +29,13 @@ struct DatasetOptions {
   // sensor depth.
   bool sensor_depth = false;
   int jpeg_quality = 95;
+  // Domain randomization (none: the base sampler, the files are as they always were), and the
+  // shares of samples without a stair (sampleNonStairScene: floors, ramps, furniture, walls,
+  // doorways; labelled all background, no lines) and of single steps or curbs (a one-step
+  // stair). Which sample is which depends only on (seed, index).
+  std::optional<DomainRandomization> randomization;
+  double negatives_fraction = 0.0;
+  double single_step_fraction = 0.0;
 };
 
 // Writes samples in the public RGB-D stair dataset layout (docs/design.md §3):
@@ -59,6 +68,10 @@ class DatasetWriter {
 
 // The scene seed of dataset sample `index` (each sample reproducible on its own).
 std::uint64_t datasetSampleSeed(std::uint64_t seed, long long index);
+
+// The scene of dataset sample `index` and the seed of its sensor noise.
+SceneParameters sampleDatasetScene(const DatasetOptions& options, long long index,
+                                   std::uint64_t& noise_seed);
 
 // Generates options.count samples from options.start_index on; `progress` (optional) is
 // called after each sample with the number written.

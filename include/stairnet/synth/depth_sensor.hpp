@@ -12,7 +12,8 @@
 namespace stairnet {
 namespace synth {
 
-// D435i-like depth errors on top of the exact depth.
+// D435i-like depth errors on top of the exact depth. Surfaces whose material has a
+// depth_dropout (shiny metal, glossy paint) lose pixels with that probability.
 struct DepthSensorSettings {
   double min_range = 0.2;  // metres; closer or farther reads 0 (invalid)
   double max_range = 6.0;
@@ -30,6 +31,12 @@ struct DepthSensorSettings {
   // Surfaces seen at a grazing angle (|cos| below this) read invalid.
   double grazing_cosine = 0.08;
   double speckle_dropout = 0.002;
+  // Off by default: the share of depth-edge pixels that read a depth between the two sides
+  // (flying pixels) instead of none; disparity quantization in pixels of a stereo pair with
+  // focal * baseline = stereo_focal_baseline (px m; the D435's 1/8 px at ~383 px and 50 mm).
+  double flying_pixels = 0.0;
+  double disparity_step_px = 0.0;
+  double stereo_focal_baseline = 19.2;
 };
 
 class DepthSensor {
@@ -43,6 +50,7 @@ class DepthSensor {
 
  private:
   std::vector<Eigen::Vector3f> camera_normals_;
+  std::vector<float> dropouts_;
 };
 
 }  // namespace synth

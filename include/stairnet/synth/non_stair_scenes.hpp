@@ -16,6 +16,8 @@ SceneParameters sampleNonStairScene(std::uint64_t seed, const PinholeIntrinsics&
 // A single step or curb (a flight of one step, 0.08-0.22 m high) seen from the floor before it:
 // ground truth a one-step stair.
 SceneParameters sampleSingleStepScene(std::uint64_t seed, const PinholeIntrinsics& intrinsics);
+// The ranges sampleSingleStepScene draws from.
+SceneRanges singleStepRanges();
 
 }  // namespace synth
 }  // namespace stairnet

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include <opencv2/core.hpp>
@@ -48,9 +49,35 @@ inline cv::Vec3f mix(const cv::Vec3f& a, const cv::Vec3f& b, float t) { return a
 
 }  // namespace material_detail
 
-// Albedo (BGR, 0..1) of `material` at texture coordinates (s, t). s runs along the face's
-// first edge (along the steps for risers and treads, so wood planks run across the flight).
-inline cv::Vec3f materialAlbedo(const MaterialSpec& material, float s, float t) {
+// Chips of a few colours on a base (terrazzo, granite): in each lattice cell of `cell` metres a
+// chip of random size at a random place; `dense` is the share of cells that hold one.
+inline cv::Vec3f chips(const MaterialSpec& material, float s, float t, float cell, float dense,
+                       std::uint32_t seed) {
+  using namespace material_detail;
+  const float cs = s / cell, ct = t / cell;
+  const int ci = floorToInt(cs), cj = floorToInt(ct);
+  const std::uint32_t h = hashCell(ci, cj, seed);
+  if (static_cast<float>(h & 0xFF) * (1.0f / 256.0f) >= dense) return material.color;
+  const float cx = 0.25f + 0.5f * static_cast<float>((h >> 8) & 0xFF) * (1.0f / 256.0f);
+  const float cy = 0.25f + 0.5f * static_cast<float>((h >> 16) & 0xFF) * (1.0f / 256.0f);
+  const float radius = 0.2f + 0.25f * static_cast<float>((h >> 24) & 0xF) * (1.0f / 16.0f);
+  const float dx = cs - static_cast<float>(ci) - cx, dy = ct - static_cast<float>(cj) - cy;
+  if (dx * dx + dy * dy > radius * radius) return material.color;
+  // Chip colours: the secondary colour, near black, near white, or a warm tone.
+  switch (h >> 30) {
+    case 0:
+      return material.secondary;
+    case 1:
+      return {0.1f, 0.1f, 0.12f};
+    case 2:
+      return {0.92f, 0.92f, 0.9f};
+    default:
+      return {0.3f, 0.38f, 0.62f};
+  }
+}
+
+// Albedo of the base patterns (no wear).
+inline cv::Vec3f patternAlbedo(const MaterialSpec& material, float s, float t) {
   using namespace material_detail;
   const std::uint32_t seed = material.seed;
   const float scale = material.scale > 0.0f ? material.scale : 0.3f;
@@ -88,12 +115,85 @@ inline cv::Vec3f materialAlbedo(const MaterialSpec& material, float s, float t) 
       const float tone = hashUnit(floorToInt(ts), floorToInt(tt), seed);
       return material.color * (0.9f + 0.2f * tone);
     }
+    case MaterialKind::kGranite: {
+      // Fine three-tone grain over a faint mottle: "salt and pepper" at 2-4 mm.
+      const float grain = hashUnit(floorToInt(s / (0.1f * scale)), floorToInt(t / (0.1f * scale)),
+                                   seed);
+      const float mottle = valueNoise(s * 6.0f, t * 6.0f, seed + 5);
+      cv::Vec3f color = mix(material.color, material.secondary, 0.35f * mottle);
+      if (grain < 0.22f) return color * 0.35f;
+      if (grain > 0.86f) return mix(color, {0.95f, 0.95f, 0.95f}, 0.7f);
+      return color;
+    }
+    case MaterialKind::kTerrazzo: {
+      // Dense chips of 0.4-1.5 cm on a cement base, a faint cloud over all.
+      const float cloud = valueNoise(s * 3.0f, t * 3.0f, seed + 6);
+      const cv::Vec3f chip = chips(material, s, t, scale, 0.8f, seed);
+      return chip * (0.9f + 0.2f * cloud);
+    }
+    case MaterialKind::kGrating: {
+      // Bars `scale` apart, 25 % of the pitch wide, over dark holes.
+      const float fs = fraction(s / scale), ft = fraction(t / (0.33f * scale));
+      if (fs < 0.25f || ft < 0.25f) return material.color;
+      return material.secondary;
+    }
+    case MaterialKind::kRubber: {
+      // Ribs along the strip (s runs along the step).
+      const float rib = fraction(t / scale);
+      return rib < 0.5f ? material.color : material.color * 0.6f;
+    }
+    case MaterialKind::kGrass: {
+      const float blade = hashUnit(floorToInt(s * 180.0f), floorToInt(t * 60.0f), seed);
+      const float patch = valueNoise(s * 1.2f, t * 1.2f, seed + 7);
+      return mix(material.color, material.secondary, 0.45f * blade + 0.45f * patch);
+    }
+    case MaterialKind::kStripes: {
+      // Bands `scale` wide across s (zebra crossings, painted stripes): a straight, high
+      // contrast edge every `scale` metres.
+      const float band = fraction(s / (2.0f * scale));
+      const float grit = hashUnit(floorToInt(s * 200.0f), floorToInt(t * 200.0f), seed);
+      return (band < 0.5f ? material.color : material.secondary) * (0.92f + 0.16f * grit);
+    }
+    case MaterialKind::kMarble: {
+      // Thin dark veins: where a warped sine crosses zero.
+      const float warp = 4.0f * valueNoise(s * 2.0f, t * 2.0f, seed) +
+                         2.0f * valueNoise(s * 5.0f, t * 5.0f, seed + 8);
+      const float vein = std::fabs(std::sin((s + 0.6f * t) / scale + warp));
+      const float cloud = valueNoise(s * 1.5f, t * 1.5f, seed + 9);
+      const cv::Vec3f base = mix(material.color, material.color * 0.9f, cloud);
+      return vein < 0.08f ? mix(base, material.secondary, 1.0f - vein / 0.08f) : base;
+    }
+    case MaterialKind::kBrick: {
+      // Bricks `scale` long and scale/3 high, every other row shifted by half, 1 cm mortar.
+      const float height = scale / 3.0f;
+      const float row = t / height;
+      const int row_index = floorToInt(row);
+      const float along = s / scale + 0.5f * static_cast<float>(row_index & 1);
+      const float mortar_s = 0.01f / scale, mortar_t = 0.01f / height;
+      if (fraction(along) < mortar_s || fraction(row) < mortar_t) return material.secondary;
+      const float tone = hashUnit(floorToInt(along), row_index, seed);
+      return material.color * (0.8f + 0.35f * tone);
+    }
     case MaterialKind::kPaint:
     default: {
       const float cloud = valueNoise(s * 1.2f, t * 1.2f, seed);
       return mix(material.color, material.secondary, 0.25f * cloud);
     }
   }
+}
+
+// Albedo (BGR, 0..1) of `material` at texture coordinates (s, t). s runs along the face's
+// first edge (along the steps for risers and treads, so wood planks run across the flight).
+inline cv::Vec3f materialAlbedo(const MaterialSpec& material, float s, float t) {
+  using namespace material_detail;
+  const cv::Vec3f color = patternAlbedo(material, s, t);
+  if (material.wear <= 0.0f) return color;
+  // Dirt: darker blotches at 10-50 cm, and scuffs (dark specks) of 4 mm.
+  const float blotch = valueNoise(s * 3.0f, t * 3.0f, material.seed + 11);
+  const float scuff = hashUnit(floorToInt(s * 250.0f), floorToInt(t * 250.0f), material.seed + 12);
+  float dim = 1.0f - 0.45f * material.wear * blotch * blotch;
+  if (scuff < 0.03f * material.wear) dim *= 0.6f;
+  return color * dim;
 }
 
 }  // namespace synth

@@ -19,6 +19,11 @@ enum MaterialSlot : std::uint8_t {
   kWallMaterial,
   kDoorMaterial,
   kBoxMaterial,
+  kPersonMaterial,
+  kShoeMaterial,
+  kRailMaterial,
+  kTrimMaterial,
+  kCeilingMaterial,
   kMaterialSlotCount
 };
 
@@ -34,6 +39,9 @@ struct Face {
   SurfaceClass surface = kBackground;
   std::uint8_t step = 0;  // 1-based step of a riser or tread, 0 otherwise
   std::uint8_t material = kFloorMaterial;
+  // Where t (p . v_axis) lies in [trim_begin, trim_end) the face shows the trim material
+  // (nosing strips, edge trims); empty by default.
+  float trim_begin = 0.0f, trim_end = 0.0f;
 };
 
 struct Scene {

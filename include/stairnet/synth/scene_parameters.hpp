@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -14,9 +15,27 @@ namespace synth {
 // Relative to the camera: ascending = the camera stands on the lower floor facing up the
 // flight, descending = it stands on the upper landing facing down.
 enum class StairDirection { kAscending, kDescending };
-enum class MaterialKind { kWood, kStone, kCarpet, kConcrete, kTiles, kPaint };
-// Bright room, dim room, nearly dark room.
-enum class LightingLevel { kAmbient, kDim, kDark };
+// The first six are the base sampler's; the others only domain randomization draws
+// (domain_randomization.hpp): marble and brick only in the held-out style.
+enum class MaterialKind {
+  kWood,
+  kStone,
+  kCarpet,
+  kConcrete,
+  kTiles,
+  kPaint,
+  kGranite,
+  kTerrazzo,
+  kGrating,
+  kRubber,
+  kGrass,
+  kStripes,
+  kMarble,
+  kBrick
+};
+// Bright room, dim room, nearly dark room; then domain randomization's sunlight (hard shadows)
+// and the held-out style's headlamp (a light at the camera, the only light at night).
+enum class LightingLevel { kAmbient, kDim, kDark, kSun, kHeadlamp };
 
 const char* directionName(StairDirection direction);
 const char* materialName(MaterialKind kind);
@@ -47,6 +66,28 @@ struct MaterialSpec {
   cv::Vec3f secondary{0.4f, 0.4f, 0.4f};  // second colour (grain, grout, mottling)
   float scale = 0.3f;                     // pattern size in metres (plank width, tile side)
   std::uint32_t seed = 1;
+  // Dirt and scuffs (0 = clean, 1 = filthy), and the chance that the depth sensor loses a
+  // pixel of this surface (shiny metal, glossy paint); both 0 in the base sampler.
+  float wear = 0.0f;
+  float depth_dropout = 0.0f;
+};
+
+// The colour camera's processing after the optics; every default is "off".
+struct CameraEffects {
+  double exposure = 1.0;                    // gain on the rendered image
+  cv::Vec3f white_balance{1.0f, 1.0f, 1.0f};  // BGR gains
+  double vignetting = 0.0;                  // brightness in the image corners: 1 - vignetting
+  double motion_blur_px = 0.0;              // length of the linear smear (0 = none)
+  double motion_blur_angle_deg = 0.0;       // its direction in the image, 0 = horizontal
+  int jpeg_quality = 0;                     // JPEG round trip at this quality (0 = none)
+};
+
+// D435-like depth artefacts beyond DepthSensorSettings' defaults; every default is "as the
+// settings say".
+struct DepthArtefacts {
+  int max_shadow_px = -1;          // IR shadow width beside near edges (-1: the settings')
+  double flying_pixels = 0.0;      // share of depth-edge pixels that read a depth in between
+  double disparity_step_px = 0.0;  // disparity quantization (0 = millimetres only)
 };
 
 struct Appearance {
@@ -55,6 +96,17 @@ struct Appearance {
   MaterialSpec walls;
   MaterialSpec door;
   MaterialSpec box;
+  // Domain randomization's extra surfaces: people (clothes, shoes), handrails, nosing strips / edge trims
+  // (on the front `trim_depth` of each tread and the top `trim_height` of each riser; 0 =
+  // none) and a ceiling of its own (else the walls' material: the sky outdoors).
+  MaterialSpec person;
+  MaterialSpec shoe;
+  MaterialSpec rail;
+  MaterialSpec trim;
+  MaterialSpec ceiling;
+  bool separate_ceiling = false;
+  double trim_depth = 0.0;
+  double trim_height = 0.0;
   LightingLevel lighting = LightingLevel::kAmbient;
   // Unit vector from the surfaces towards the main light, stair frame.
   Eigen::Vector3d light_direction{-0.3, 0.2, 0.93};
@@ -65,6 +117,10 @@ struct Appearance {
   double rgb_noise_sigma = 2.0;  // 8-bit levels
   double blur_sigma = 0.6;       // pixels; 0 = no blur
   double depth_noise_k = 2.0;    // sigma_z = 0.001 * k * z^2 (metres)
+  // Sunlight: the diffuse term is shadowed by the scene (a shadow map along light_direction).
+  bool sun_shadows = false;
+  CameraEffects camera_effects;
+  DepthArtefacts depth_artefacts;
 };
 
 // The camera as a legged robot's head. The base is the point on the floor under the camera
@@ -109,8 +165,26 @@ struct Distractors {
   double ramp_length = 2.0;
 };
 
+// An oriented box (a leg, a shoe, a baluster, a handrail): centre, size along its own axes,
+// turned by yaw about z, then pitched about its own y axis. Labelled background; it hides what
+// is behind it, labels included.
+enum class OccluderKind : std::uint8_t { kPerson, kShoe, kRail };
+struct Occluder {
+  OccluderKind kind = OccluderKind::kPerson;
+  Eigen::Vector3d center{0.0, 0.0, 0.0};
+  Eigen::Vector3d size{0.1, 0.1, 0.1};
+  double yaw_deg = 0.0;
+  double pitch_deg = 0.0;
+};
+
 struct SceneParameters {
   std::uint64_t seed = 0;  // the seed the parameters were drawn from (also seeds the noise)
+  // Domain randomization's style ("" = the base sampler; written to the ground truth only when
+  // set), its camera pose preset and whether the scene is outdoors.
+  std::string style;
+  std::string pose;
+  bool outdoor = false;
+  std::vector<Occluder> occluders;
   SceneKind kind = SceneKind::kStair;
   StairShape stair;
   StairDirection direction = StairDirection::kAscending;

@@ -6,16 +6,19 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 
 #include "stairnet/stopwatch.hpp"
 #include "stairnet/synth/dataset_writer.hpp"
+#include "stairnet/synth/domain_randomization.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/ground_truth_json.hpp"
 #include "stairnet/synth/output_files.hpp"
 #include "stairnet/synth/sequence_writer.hpp"
+#include "stairnet/synth/seeded_random.hpp"
 
 namespace {
 
@@ -25,12 +28,13 @@ const char* const kUsage =
     "usage:\n"
     "  stairnet_synth dataset  --out DIR --count N --seed S [--size 512] [--start-index K]\n"
     "                          [--width 640 --height 480] [--depth clean|sensor]\n"
-    "                          [--jpeg-quality 95]\n"
+    "                          [--jpeg-quality 95] [--style base|train|heldout]\n"
+    "                          [--negatives-fraction F] [--single-step-fraction F]\n"
     "  stairnet_synth sequence --out DIR --frames N [--rate 15] --seed S [--imu-rate 200]\n"
     "                          [--direction random|ascending|descending] [--no-imu-noise]\n"
     "                          [--width 640 --height 480]\n"
     "  stairnet_synth frame    --out DIR --seed S [--direction random|ascending|descending]\n"
-    "                          [--width 640 --height 480]\n";
+    "                          [--width 640 --height 480] [--style base|train|heldout]\n";
 
 class Arguments {
  public:
@@ -83,6 +87,23 @@ class Arguments {
     return value;
   }
 
+  // A share in [0, 1].
+  double fraction(const std::string& name) const {
+    if (!has(name)) return 0.0;
+    const std::string& raw = values_.at(name);
+    std::size_t used = 0;
+    double value = -1.0;
+    try {
+      value = std::stod(raw, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != raw.size() || raw.empty() || !(value >= 0.0 && value <= 1.0)) {
+      throw std::invalid_argument("option " + name + ": '" + raw + "' is not a number in [0, 1]");
+    }
+    return value;
+  }
+
   double real(const std::string& name, double fallback) const {
     if (!has(name)) return fallback;
     const std::string& raw = values_.at(name);
@@ -117,10 +138,22 @@ DirectionChoice direction(const Arguments& args) {
                               "' is not random, ascending or descending");
 }
 
+// --style: base (none, the default) or a domain randomization style.
+std::optional<stairnet::synth::DomainRandomization> style(const Arguments& args) {
+  const std::string name = args.text("--style", "base");
+  if (name == "base") return std::nullopt;
+  try {
+    return stairnet::synth::styleNamed(name);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument("option --style: '" + name + "' is not base, train or heldout");
+  }
+}
+
 int runDataset(int argc, char** argv) {
   const Arguments args(argc, argv,
                        {"--out", "--count", "--seed", "--size", "--start-index", "--width",
-                        "--height", "--depth", "--jpeg-quality"},
+                        "--height", "--depth", "--jpeg-quality", "--style", "--negatives-fraction",
+                        "--single-step-fraction"},
                        {});
   stairnet::synth::DatasetOptions options;
   options.out_dir = args.text("--out");
@@ -135,6 +168,12 @@ int runDataset(int argc, char** argv) {
     throw std::invalid_argument("option --depth: '" + depth + "' is not clean or sensor");
   }
   options.sensor_depth = depth == "sensor";
+  options.randomization = style(args);
+  options.negatives_fraction = args.fraction("--negatives-fraction");
+  options.single_step_fraction = args.fraction("--single-step-fraction");
+  if (options.negatives_fraction + options.single_step_fraction > 1.0) {
+    throw std::invalid_argument("--negatives-fraction and --single-step-fraction add up to over 1");
+  }
   stairnet::Stopwatch watch;
   stairnet::synth::generateDataset(options, [&](long long done) {
     if (done % 100 == 0 || done == options.count) {
@@ -170,7 +209,8 @@ int runSequence(int argc, char** argv) {
 
 int runFrame(int argc, char** argv) {
   using namespace stairnet::synth;
-  const Arguments args(argc, argv, {"--out", "--seed", "--direction", "--width", "--height"}, {});
+  const Arguments args(argc, argv,
+                       {"--out", "--seed", "--direction", "--width", "--height", "--style"}, {});
   const std::string out = args.text("--out");
   const auto seed = static_cast<std::uint64_t>(args.integer("--seed", 0, true, 0));
   SceneRanges ranges;
@@ -179,7 +219,13 @@ int runFrame(int argc, char** argv) {
   if (choice == DirectionChoice::kDescending) ranges.probability_descending = 1.0;
   FrameGenerator generator;
   SyntheticFrame frame;
-  generator.generate(seed, d435iColorIntrinsics(cameraSize(args)), frame, ranges);
+  const stairnet::PinholeIntrinsics intrinsics = d435iColorIntrinsics(cameraSize(args));
+  if (const auto randomization = style(args)) {
+    generator.generate(sampleRandomizedScene(seed, intrinsics, *randomization, ranges),
+                       deriveSeed(seed, 0, 2), frame);
+  } else {
+    generator.generate(seed, intrinsics, frame, ranges);
+  }
   makeFolder(out);
   writeImage(out + "/rgb.png", frame.bgr);
   writeImage(out + "/depth.png", frame.depth_mm);
