@@ -2,7 +2,7 @@
 // prints what it found and optionally writes an annotated image.
 //
 //   stairnet_detect --model M.onnx --image RGB.png [--depth D.png --fx F --fy F --cx C --cy C]
-//                   [--device cpu] [--allow-fallback] [--out annotated.png]
+//                   [--device cpu] [--allow-fallback] [--out annotated.png] [--mask mask.png]
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -29,7 +29,7 @@ const char* const kUsage =
     "usage: stairnet_detect --model M.onnx --image RGB.png\n"
     "                       [--depth D.png --fx F --fy F --cx C --cy C]\n"
     "                       [--device cpu|cuda|cuda_fp16|openvino|vulkan] [--allow-fallback]\n"
-    "                       [--out annotated.png]\n"
+    "                       [--out annotated.png] [--mask mask.png]\n"
     "  --depth  aligned depth image: 16-bit PNG in millimetres (0 = invalid) or a 32-bit float\n"
     "           image in metres, with the depth camera's intrinsics --fx --fy --cx --cy\n"
     "  --out    the image with risers tinted red, treads blue, convex lines blue and concave\n"
@@ -45,6 +45,7 @@ struct Arguments {
   std::string depth;
   std::string device = "cpu";
   std::string out;
+  std::string mask;
   bool allow_fallback = false;
   std::optional<double> fx, fy, cx, cy;
 };
@@ -62,7 +63,8 @@ Arguments parseArguments(int argc, char** argv) {
                                                  {"--image", &args.image},
                                                  {"--depth", &args.depth},
                                                  {"--device", &args.device},
-                                                 {"--out", &args.out}};
+                                                 {"--out", &args.out},
+                                                 {"--mask", &args.mask}};
   std::map<std::string, std::optional<double>*> numbers = {
       {"--fx", &args.fx}, {"--fy", &args.fy}, {"--cx", &args.cx}, {"--cy", &args.cy}};
   for (int i = 1; i < argc; ++i) {
@@ -198,6 +200,12 @@ int run(const Arguments& args) {
       throw std::runtime_error("cannot write '" + args.out + "'");
     }
     std::printf("wrote     %s\n", args.out.c_str());
+  }
+  if (!args.mask.empty()) {
+    if (detection.class_mask.empty() || !cv::imwrite(args.mask, detection.class_mask)) {
+      throw std::runtime_error("cannot write the class mask to '" + args.mask + "'");
+    }
+    std::printf("wrote     %s\n", args.mask.c_str());
   }
   return 0;
 }
