@@ -128,7 +128,8 @@ SceneParameters sampleDatasetScene(const DatasetOptions& options, long long inde
   const PinholeIntrinsics intrinsics = d435iColorIntrinsics(options.camera_size);
   const double pick = SeededRandom(deriveSeed(seed, 0, 41)).uniform01();
   const bool negative = pick < options.negatives_fraction;
-  const bool single_step = !negative && pick < options.negatives_fraction + options.single_step_fraction;
+  const bool single_step =
+      !negative && pick < options.negatives_fraction + options.single_step_fraction;
   if (!options.randomization) {
     if (negative) return sampleNonStairScene(seed, intrinsics);
     if (single_step) return sampleSingleStepScene(seed, intrinsics);

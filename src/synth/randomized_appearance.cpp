@@ -27,12 +27,24 @@ cv::Vec3f hue(SeededRandom& random, double saturation, double value) {
   const double m = value - c;
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
   }
   return {static_cast<float>(b + m), static_cast<float>(g + m), static_cast<float>(r + m)};
 }
@@ -49,7 +61,8 @@ MaterialSpec paint(SeededRandom& random, double max_shiny) {
     material.color = hue(random, random.uniform(0.2, 0.8), random.uniform(0.3, 0.9));
     material.secondary = times(material.color, random.uniform(0.85, 1.0));
   }
-  if (random.chance(0.3)) material.depth_dropout = static_cast<float>(random.uniform(0.0, 0.5 * max_shiny));
+  if (random.chance(0.3))
+    material.depth_dropout = static_cast<float>(random.uniform(0.0, 0.5 * max_shiny));
   return material;
 }
 
@@ -72,41 +85,52 @@ void sampleMaterials(SeededRandom& random, const DomainRandomization& style, boo
       MaterialKind::kConcrete, MaterialKind::kConcrete, MaterialKind::kTiles,
       MaterialKind::kPaint,    MaterialKind::kGrating};
   static const MaterialKind kTrainFloors[] = {
-      MaterialKind::kTiles,    MaterialKind::kTiles,   MaterialKind::kConcrete,
-      MaterialKind::kWood,     MaterialKind::kCarpet,  MaterialKind::kTerrazzo,
-      MaterialKind::kGranite,  MaterialKind::kStripes, MaterialKind::kPaint};
-  static const MaterialKind kOutdoorFloors[] = {MaterialKind::kGrass,   MaterialKind::kGrass,
+      MaterialKind::kTiles,   MaterialKind::kTiles,   MaterialKind::kConcrete,
+      MaterialKind::kWood,    MaterialKind::kCarpet,  MaterialKind::kTerrazzo,
+      MaterialKind::kGranite, MaterialKind::kStripes, MaterialKind::kPaint};
+  static const MaterialKind kOutdoorFloors[] = {MaterialKind::kGrass,    MaterialKind::kGrass,
                                                 MaterialKind::kConcrete, MaterialKind::kGranite,
-                                                MaterialKind::kStripes, MaterialKind::kStone};
+                                                MaterialKind::kStripes,  MaterialKind::kStone};
   static const MaterialKind kHeldout[] = {MaterialKind::kMarble, MaterialKind::kBrick};
   const bool heldout = style.materials == StyleSet::kHeldout;
-  look.stair = surface(random, heldout ? pick(random, kHeldout) : pick(random, kTrainStairs), style);
+  look.stair =
+      surface(random, heldout ? pick(random, kHeldout) : pick(random, kTrainStairs), style);
   look.floor = surface(random,
                        heldout   ? pick(random, kHeldout)
                        : outdoor ? pick(random, kOutdoorFloors)
                                  : pick(random, kTrainFloors),
                        style);
-  look.walls = outdoor ? surface(random, random.chance(0.5) ? MaterialKind::kGrass : MaterialKind::kConcrete, style)
-                       : paint(random, style.max_shiny_dropout);
-  look.door = surface(random, random.chance(0.6) ? MaterialKind::kWood : MaterialKind::kPaint, style);
-  look.box = surface(random, random.chance(0.5) ? MaterialKind::kWood : MaterialKind::kPaint, style);
+  look.walls =
+      outdoor ? surface(random, random.chance(0.5) ? MaterialKind::kGrass : MaterialKind::kConcrete,
+                        style)
+              : paint(random, style.max_shiny_dropout);
+  look.door =
+      surface(random, random.chance(0.6) ? MaterialKind::kWood : MaterialKind::kPaint, style);
+  look.box =
+      surface(random, random.chance(0.5) ? MaterialKind::kWood : MaterialKind::kPaint, style);
   // Clothes (jeans, dark, khaki or any colour), shoes darker; rails of metal, wood or paint.
   look.person = sampleMaterial(random, MaterialKind::kCarpet);
-  look.person.color = random.chance(0.5) ? cv::Vec3f(0.45f, 0.3f, 0.18f) * static_cast<float>(random.uniform(0.5, 1.2))
-                                         : hue(random, random.uniform(0.0, 0.6), random.uniform(0.1, 0.8));
+  look.person.color =
+      random.chance(0.5)
+          ? cv::Vec3f(0.45f, 0.3f, 0.18f) * static_cast<float>(random.uniform(0.5, 1.2))
+          : hue(random, random.uniform(0.0, 0.6), random.uniform(0.1, 0.8));
   look.person.secondary = times(look.person.color, 0.8);
-  look.shoe = sampleMaterial(random, random.chance(0.5) ? MaterialKind::kRubber : MaterialKind::kPaint);
+  look.shoe =
+      sampleMaterial(random, random.chance(0.5) ? MaterialKind::kRubber : MaterialKind::kPaint);
   look.shoe.color = times(look.shoe.color, random.uniform(0.2, 1.0));
-  look.rail = random.chance(0.4) ? sampleMaterial(random, MaterialKind::kWood) : paint(random, style.max_shiny_dropout);
+  look.rail = random.chance(0.4) ? sampleMaterial(random, MaterialKind::kWood)
+                                 : paint(random, style.max_shiny_dropout);
   if (random.chance(0.4)) {
     look.rail.color = look.rail.secondary = grey(random.uniform(0.5, 0.85));  // steel
-    look.rail.depth_dropout = static_cast<float>(random.uniform(0.2, 1.0) * style.max_shiny_dropout);
+    look.rail.depth_dropout =
+        static_cast<float>(random.uniform(0.2, 1.0) * style.max_shiny_dropout);
   }
   look.separate_ceiling = outdoor;
   if (outdoor) {
     // Sky: bright, bluish, nearly flat.
     look.ceiling = sampleMaterial(random, MaterialKind::kPaint);
-    look.ceiling.color = {static_cast<float>(random.uniform(0.8, 1.0)), static_cast<float>(random.uniform(0.7, 0.9)),
+    look.ceiling.color = {static_cast<float>(random.uniform(0.8, 1.0)),
+                          static_cast<float>(random.uniform(0.7, 0.9)),
                           static_cast<float>(random.uniform(0.5, 0.85))};
     look.ceiling.secondary = look.ceiling.color;
   }
@@ -118,8 +142,9 @@ void sampleMaterials(SeededRandom& random, const DomainRandomization& style, boo
     look.trim_height = random.chance(0.5) ? random.uniform(0.01, 0.04) : 0.0;
   } else if (trim < style.nosing_strip + style.edge_trim) {
     look.trim = paint(random, style.max_shiny_dropout);
-    look.trim.color = random.chance(0.5) ? cv::Vec3f(0.1f, 0.8f, 0.9f)  // safety yellow
-                                         : hue(random, random.uniform(0.0, 1.0), random.uniform(0.1, 1.0));
+    look.trim.color = random.chance(0.5)
+                          ? cv::Vec3f(0.1f, 0.8f, 0.9f)  // safety yellow
+                          : hue(random, random.uniform(0.0, 1.0), random.uniform(0.1, 1.0));
     look.trim.secondary = look.trim.color;
     look.trim_depth = random.uniform(0.015, 0.06);
     look.trim_height = random.chance(0.6) ? random.uniform(0.01, 0.04) : 0.0;
@@ -195,8 +220,10 @@ void sampleLight(SeededRandom& random, const DomainRandomization& style, bool ou
   look.light_direction = {std::cos(elevation) * std::cos(azimuth),
                           std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
   look.blur_sigma = random.uniform(0.3, 1.2);
-  camera.exposure = std::pow(2.0, random.uniform(-style.max_exposure_stops, style.max_exposure_stops));
-  if (random.chance(style.vignetting)) camera.vignetting = random.uniform(0.1, style.max_vignetting);
+  camera.exposure =
+      std::pow(2.0, random.uniform(-style.max_exposure_stops, style.max_exposure_stops));
+  if (random.chance(style.vignetting))
+    camera.vignetting = random.uniform(0.1, style.max_vignetting);
   if (random.chance(style.motion_blur)) {
     camera.motion_blur_px = random.uniform(2.0, style.max_motion_blur_px);
     camera.motion_blur_angle_deg = random.uniform(0.0, 180.0);
@@ -211,8 +238,8 @@ void sampleLight(SeededRandom& random, const DomainRandomization& style, bool ou
 void sampleRandomizedMaterial(SeededRandom& random, MaterialSpec& material) {
   switch (material.kind) {
     case MaterialKind::kGranite: {
-      static const cv::Vec3f kBases[] = {{0.5f, 0.5f, 0.52f}, {0.45f, 0.47f, 0.6f},
-                                         {0.22f, 0.22f, 0.24f}, {0.62f, 0.62f, 0.6f}};
+      static const cv::Vec3f kBases[] = {
+          {0.5f, 0.5f, 0.52f}, {0.45f, 0.47f, 0.6f}, {0.22f, 0.22f, 0.24f}, {0.62f, 0.62f, 0.6f}};
       material.color = times(kBases[random.integer(0, 3)], random.uniform(0.8, 1.2));
       material.secondary = times(material.color, random.uniform(0.6, 1.3));
       material.scale = static_cast<float>(random.uniform(0.02, 0.045));
@@ -242,9 +269,11 @@ void sampleRandomizedMaterial(SeededRandom& random, MaterialSpec& material) {
     case MaterialKind::kStripes: {
       // Zebra markings (white on asphalt, bands ~0.5 m) or painted stripes (any colour).
       const bool zebra = random.chance(0.6);
-      material.color = zebra ? grey(random.uniform(0.75, 0.95)) : hue(random, 0.8, random.uniform(0.5, 0.95));
+      material.color =
+          zebra ? grey(random.uniform(0.75, 0.95)) : hue(random, 0.8, random.uniform(0.5, 0.95));
       material.secondary = grey(random.uniform(0.12, 0.3));
-      material.scale = static_cast<float>(zebra ? random.uniform(0.4, 0.6) : random.uniform(0.05, 0.2));
+      material.scale =
+          static_cast<float>(zebra ? random.uniform(0.4, 0.6) : random.uniform(0.05, 0.2));
       break;
     }
     case MaterialKind::kMarble:
@@ -275,7 +304,8 @@ void sampleDepthArtefacts(SeededRandom& random, const DomainRandomization& style
   DepthArtefacts& depth = look.depth_artefacts;
   depth.max_shadow_px = random.integer(0, style.max_shadow_px);
   depth.flying_pixels = random.uniform(0.0, style.max_flying_pixels);
-  depth.disparity_step_px = random.uniform(style.min_disparity_step_px, style.max_disparity_step_px);
+  depth.disparity_step_px =
+      random.uniform(style.min_disparity_step_px, style.max_disparity_step_px);
 }
 
 }  // namespace synth

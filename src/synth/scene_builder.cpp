@@ -56,12 +56,12 @@ void addOrientedBox(std::vector<Face>& faces, const Occluder& box) {
                                 : box.kind == OccluderKind::kShoe ? kShoeMaterial
                                                                   : kRailMaterial;
   // Each face's normal (a x b) points out of the box.
-  addRectangle(faces, low, y, x, kBackground, 0, material);          // -z
-  addRectangle(faces, low + z, x, y, kBackground, 0, material);      // +z
-  addRectangle(faces, low, x, z, kBackground, 0, material);          // -y
-  addRectangle(faces, low + y, z, x, kBackground, 0, material);      // +y
-  addRectangle(faces, low, z, y, kBackground, 0, material);          // -x
-  addRectangle(faces, low + x, y, z, kBackground, 0, material);      // +x
+  addRectangle(faces, low, y, x, kBackground, 0, material);      // -z
+  addRectangle(faces, low + z, x, y, kBackground, 0, material);  // +z
+  addRectangle(faces, low, x, z, kBackground, 0, material);      // -y
+  addRectangle(faces, low + y, z, x, kBackground, 0, material);  // +y
+  addRectangle(faces, low, z, y, kBackground, 0, material);      // -x
+  addRectangle(faces, low + x, y, z, kBackground, 0, material);  // +x
 }
 
 // Trims the face added last, if one was added since `count` faces.
@@ -85,8 +85,10 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
 
   makeStairGeometry(shape, parameters.direction, world_from_stair, scene.geometry);
   const Appearance& look = parameters.appearance;
-  scene.materials = {look.stair, look.floor, look.walls, look.door,
-                     look.box,   look.person, look.shoe,  look.rail,
+  scene.materials = {look.stair, look.floor,
+                     look.walls, look.door,
+                     look.box,   look.person,
+                     look.shoe,  look.rail,
                      look.trim,  look.separate_ceiling ? look.ceiling : look.walls};
 
   std::vector<Face>& faces = scene.faces;

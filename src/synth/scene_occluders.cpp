@@ -52,8 +52,7 @@ void addPersonOnFlight(SeededRandom& random, SceneParameters& scene) {
     // The whole shoe on the tread when it fits, toes over the nosing when it does not.
     const double slack = std::max(0.0, std::min(depth, 0.5) - kShoeLength - 0.02);
     const double x = layout.nosingX(step) + 0.01 + 0.5 * kShoeLength + random.uniform(0.0, slack);
-    addFootAndLeg(scene, x, y + (foot == 0 ? 0.1 : -0.1), layout.treadHeight(step), hip, yaw,
-                  shin);
+    addFootAndLeg(scene, x, y + (foot == 0 ? 0.1 : -0.1), layout.treadHeight(step), hip, yaw, shin);
   }
   // Hips and the start of the body, over the two legs.
   const double x_mid = 0.5 * (scene.occluders[scene.occluders.size() - 1].center.x() +
@@ -96,7 +95,8 @@ void addHandrails(SeededRandom& random, const DomainRandomization& style, SceneP
     }
     // Newel posts at both ends.
     const double post = random.uniform(0.06, 0.1);
-    addBox(scene, OccluderKind::kRail, {x0 + 0.5 * post, y, layout.floorHeight() + 0.5 * (z0 + 0.05 - layout.floorHeight())},
+    addBox(scene, OccluderKind::kRail,
+           {x0 + 0.5 * post, y, layout.floorHeight() + 0.5 * (z0 + 0.05 - layout.floorHeight())},
            {post, post, z0 + 0.05 - layout.floorHeight()});
     if (level > 0.1) {
       addBox(scene, OccluderKind::kRail, {x1 + level, y, z1 - 0.5 * height + 0.025},
@@ -113,9 +113,9 @@ void addOwnFeet(SeededRandom& random, SceneParameters& scene) {
   const double ground = descending ? layout.treadHeight(shape.step_count) : layout.floorHeight();
   const double hip = ground + random.uniform(0.8, 0.95);
   const double shin = random.uniform(0.11, 0.15);
-  const double yaw = std::atan2(stair_from_base.linear()(1, 0), stair_from_base.linear()(0, 0)) *
-                         kDegrees +
-                     random.uniform(-10.0, 10.0);
+  const double yaw =
+      std::atan2(stair_from_base.linear()(1, 0), stair_from_base.linear()(0, 0)) * kDegrees +
+      random.uniform(-10.0, 10.0);
   const double ahead = random.uniform(0.05, 0.3);
   for (const double side : {0.1, -0.1}) {
     const double forward = ahead + (side > 0.0 ? random.uniform(-0.05, 0.25) : 0.0);
@@ -137,19 +137,17 @@ void addOwnFeet(SeededRandom& random, SceneParameters& scene) {
 void keepCameraClear(SceneParameters& scene, double clearance) {
   const Eigen::Vector3d camera = cameraViewOf(scene).stair_from_camera.translation();
   std::vector<Occluder>& boxes = scene.occluders;
-  boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
-                             [&](const Occluder& box) {
-                               const Eigen::Matrix3d rotation =
-                                   (Eigen::AngleAxisd(box.yaw_deg / kDegrees,
-                                                      Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(box.pitch_deg / kDegrees,
-                                                      Eigen::Vector3d::UnitY()))
-                                       .toRotationMatrix();
-                               const Eigen::Vector3d local =
-                                   rotation.transpose() * (camera - box.center);
-                               return (local.cwiseAbs() - 0.5 * box.size).maxCoeff() < clearance;
-                             }),
-              boxes.end());
+  boxes.erase(
+      std::remove_if(boxes.begin(), boxes.end(),
+                     [&](const Occluder& box) {
+                       const Eigen::Matrix3d rotation =
+                           (Eigen::AngleAxisd(box.yaw_deg / kDegrees, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(box.pitch_deg / kDegrees, Eigen::Vector3d::UnitY()))
+                               .toRotationMatrix();
+                       const Eigen::Vector3d local = rotation.transpose() * (camera - box.center);
+                       return (local.cwiseAbs() - 0.5 * box.size).maxCoeff() < clearance;
+                     }),
+      boxes.end());
 }
 
 }  // namespace synth

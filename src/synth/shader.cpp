@@ -29,9 +29,9 @@ void Shader::shade(const Scene& scene, const CameraView& view, const Appearance&
     // A texel's depth spread over a surface turned by theta from the light: texel * tan(theta).
     shading.shadow_bias =
         sun && cosine > 0.02
-            ? static_cast<float>(0.004 + shadow_map_.texelSize() *
-                                             (1.5 + std::min(8.0, std::sqrt(1.0 - cosine * cosine) /
-                                                                      cosine)))
+            ? static_cast<float>(
+                  0.004 + shadow_map_.texelSize() *
+                              (1.5 + std::min(8.0, std::sqrt(1.0 - cosine * cosine) / cosine)))
             : 0.0f;
     // p . axis = C . axis + z * (R r) . axis = C . axis + z * r . (R^T axis).
     const Eigen::Vector3d s_dir = camera_to_stair.transpose() * face.u_axis;

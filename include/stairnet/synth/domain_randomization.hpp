@@ -50,19 +50,19 @@ struct DomainRandomization {
   int min_outdoor_steps = 10, max_outdoor_steps = 18;
   double narrow = 0.10;
   double min_narrow_width = 0.8, max_narrow_width = 0.9;
-  double handrail = 0.35;   // a handrail on one or both sides
-  double balusters = 0.6;   // of handrails over open sides: balusters on the treads
-  double people = 0.25;     // a person on the flight, one foot on a tread
-  double own_feet = 0.5;    // person and top-down poses: the camera holder's feet in view
+  double handrail = 0.35;  // a handrail on one or both sides
+  double balusters = 0.6;  // of handrails over open sides: balusters on the treads
+  double people = 0.25;    // a person on the flight, one foot on a tread
+  double own_feet = 0.5;   // person and top-down poses: the camera holder's feet in view
 
   // Materials.
-  double nosing_strip = 0.20;  // rubber strips along the nosings
-  double edge_trim = 0.15;     // contrasting painted or metal edge trims
-  double worn = 0.35;          // dirt and scuffs on stairs and floor
+  double nosing_strip = 0.20;      // rubber strips along the nosings
+  double edge_trim = 0.15;         // contrasting painted or metal edge trims
+  double worn = 0.35;              // dirt and scuffs on stairs and floor
   double max_shiny_dropout = 0.6;  // depth lost on grating and glossy paint, at most
 
   // Light and the colour camera.
-  double sun = 0.25;              // hard shadows (0.6 outdoors)
+  double sun = 0.25;  // hard shadows (0.6 outdoors)
   double max_exposure_stops = 1.0;
   double max_white_balance = 0.15;  // B and R gains within 1 +- this
   double vignetting = 0.5, max_vignetting = 0.5;

@@ -48,8 +48,7 @@ class FrameGenerator {
   void generate(std::uint64_t seed, const PinholeIntrinsics& intrinsics, SyntheticFrame& frame,
                 const SceneRanges& ranges = {});
   // The scene of `parameters` seen from its own camera placement.
-  void generate(const SceneParameters& parameters, std::uint64_t noise_seed,
-                SyntheticFrame& frame);
+  void generate(const SceneParameters& parameters, std::uint64_t noise_seed, SyntheticFrame& frame);
   // The scene of `parameters` from the given camera pose; noise_seed seeds the sensor noise.
   // world_from_stair places the stair in the world frame.
   void render(const SceneParameters& parameters, const Eigen::Isometry3d& stair_from_camera,

@@ -117,8 +117,8 @@ inline cv::Vec3f patternAlbedo(const MaterialSpec& material, float s, float t) {
     }
     case MaterialKind::kGranite: {
       // Fine three-tone grain over a faint mottle: "salt and pepper" at 2-4 mm.
-      const float grain = hashUnit(floorToInt(s / (0.1f * scale)), floorToInt(t / (0.1f * scale)),
-                                   seed);
+      const float grain =
+          hashUnit(floorToInt(s / (0.1f * scale)), floorToInt(t / (0.1f * scale)), seed);
       const float mottle = valueNoise(s * 6.0f, t * 6.0f, seed + 5);
       cv::Vec3f color = mix(material.color, material.secondary, 0.35f * mottle);
       if (grain < 0.22f) return color * 0.35f;

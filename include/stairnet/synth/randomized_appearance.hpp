@@ -18,8 +18,7 @@ void sampleRandomizedAppearance(SeededRandom& random, const DomainRandomization&
                                 bool outdoor, Appearance& look);
 
 // Depth artefacts of a randomized scene (DomainRandomization's depth fields).
-void sampleDepthArtefacts(SeededRandom& random, const DomainRandomization& style,
-                          Appearance& look);
+void sampleDepthArtefacts(SeededRandom& random, const DomainRandomization& style, Appearance& look);
 
 }  // namespace synth
 }  // namespace stairnet

@@ -74,12 +74,12 @@ struct MaterialSpec {
 
 // The colour camera's processing after the optics; every default is "off".
 struct CameraEffects {
-  double exposure = 1.0;                    // gain on the rendered image
+  double exposure = 1.0;                      // gain on the rendered image
   cv::Vec3f white_balance{1.0f, 1.0f, 1.0f};  // BGR gains
-  double vignetting = 0.0;                  // brightness in the image corners: 1 - vignetting
-  double motion_blur_px = 0.0;              // length of the linear smear (0 = none)
-  double motion_blur_angle_deg = 0.0;       // its direction in the image, 0 = horizontal
-  int jpeg_quality = 0;                     // JPEG round trip at this quality (0 = none)
+  double vignetting = 0.0;                    // brightness in the image corners: 1 - vignetting
+  double motion_blur_px = 0.0;                // length of the linear smear (0 = none)
+  double motion_blur_angle_deg = 0.0;         // its direction in the image, 0 = horizontal
+  int jpeg_quality = 0;                       // JPEG round trip at this quality (0 = none)
 };
 
 // D435-like depth artefacts beyond DepthSensorSettings' defaults; every default is "as the
@@ -96,8 +96,8 @@ struct Appearance {
   MaterialSpec walls;
   MaterialSpec door;
   MaterialSpec box;
-  // Domain randomization's extra surfaces: people (clothes, shoes), handrails, nosing strips / edge trims
-  // (on the front `trim_depth` of each tread and the top `trim_height` of each riser; 0 =
+  // Domain randomization's extra surfaces: people (clothes, shoes), handrails, nosing strips / edge
+  // trims (on the front `trim_depth` of each tread and the top `trim_height` of each riser; 0 =
   // none) and a ceiling of its own (else the walls' material: the sky outdoors).
   MaterialSpec person;
   MaterialSpec shoe;

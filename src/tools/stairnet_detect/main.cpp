@@ -33,7 +33,8 @@ const char* const kUsage =
     "  --depth  aligned depth image: 16-bit PNG in millimetres (0 = invalid) or a 32-bit float\n"
     "           image in metres, with the depth camera's intrinsics --fx --fy --cx --cy\n"
     "  --out    the image with risers tinted red, treads blue, convex lines blue and concave\n"
-    "           lines red\n";
+    "           lines red\n"
+    "  --mask   the class mask at the image's size: 8-bit, 0 background, 1 riser, 2 tread\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -59,12 +60,9 @@ double parseDouble(const std::string& flag, const std::string& text) {
 
 Arguments parseArguments(int argc, char** argv) {
   Arguments args;
-  std::map<std::string, std::string*> strings = {{"--model", &args.model},
-                                                 {"--image", &args.image},
-                                                 {"--depth", &args.depth},
-                                                 {"--device", &args.device},
-                                                 {"--out", &args.out},
-                                                 {"--mask", &args.mask}};
+  std::map<std::string, std::string*> strings = {
+      {"--model", &args.model},   {"--image", &args.image}, {"--depth", &args.depth},
+      {"--device", &args.device}, {"--out", &args.out},     {"--mask", &args.mask}};
   std::map<std::string, std::optional<double>*> numbers = {
       {"--fx", &args.fx}, {"--fy", &args.fy}, {"--cx", &args.cx}, {"--cy", &args.cy}};
   for (int i = 1; i < argc; ++i) {

@@ -17,8 +17,8 @@
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/ground_truth_json.hpp"
 #include "stairnet/synth/output_files.hpp"
-#include "stairnet/synth/sequence_writer.hpp"
 #include "stairnet/synth/seeded_random.hpp"
+#include "stairnet/synth/sequence_writer.hpp"
 
 namespace {
 
@@ -150,11 +150,11 @@ std::optional<stairnet::synth::DomainRandomization> style(const Arguments& args)
 }
 
 int runDataset(int argc, char** argv) {
-  const Arguments args(argc, argv,
-                       {"--out", "--count", "--seed", "--size", "--start-index", "--width",
-                        "--height", "--depth", "--jpeg-quality", "--style", "--negatives-fraction",
-                        "--single-step-fraction"},
-                       {});
+  const Arguments args(
+      argc, argv,
+      {"--out", "--count", "--seed", "--size", "--start-index", "--width", "--height", "--depth",
+       "--jpeg-quality", "--style", "--negatives-fraction", "--single-step-fraction"},
+      {});
   stairnet::synth::DatasetOptions options;
   options.out_dir = args.text("--out");
   options.count = args.integer("--count", 0, true, 1);
