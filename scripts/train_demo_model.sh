@@ -5,6 +5,12 @@
 #   scripts/train_demo_model.sh            # fresh run (resumes automatically if runs/demo exists)
 #   EPOCHS=30 scripts/train_demo_model.sh  # more epochs
 #   TRAIN_SEED=4 EPOCHS=20 scripts/train_demo_model.sh  # go on with fresh frames (less overfitting)
+#   STYLE=train DATA=build/dr_data RUN=runs/dr scripts/train_demo_model.sh  # domain-randomized
+#
+# STYLE=train: train and validation sets with --style train --negatives-fraction 0.15
+# --single-step-fraction 0.05 (NEGATIVES, SINGLE_STEPS), the test set likewise, plus a held-out
+# style test set (--style heldout, seed 5, HELDOUT_COUNT frames) evaluated beside it. Without
+# STYLE the sets are the base generator's, as for the bundled model.
 #
 # Seeds: train 1 (TRAIN_SEED; its set goes to build/demo_model_data/train_seedS for S != 1),
 # validation 2, held-out test 3; torch seed 0.
@@ -34,16 +40,29 @@ if [ -z "$SYNTH" ] || [ ! -x "$SYNTH" ]; then
   exit 1
 fi
 
-make_set() {  # name count seed
+STYLE=${STYLE:-}
+NEGATIVES=${NEGATIVES:-0.15}
+SINGLE_STEPS=${SINGLE_STEPS:-0.05}
+HELDOUT_COUNT=${HELDOUT_COUNT:-300}
+style_args=()
+if [ -n "$STYLE" ]; then
+  style_args=(--style "$STYLE" --negatives-fraction "$NEGATIVES" --single-step-fraction "$SINGLE_STEPS")
+fi
+
+make_set() {  # name count seed [extra stairnet_synth options]
   if [ ! -f "$DATA/$1/.complete" ]; then
     rm -rf "${DATA:?}/$1"
-    "$SYNTH" dataset --out "$DATA/$1" --count "$2" --seed "$3"
+    "$SYNTH" dataset --out "$DATA/$1" --count "$2" --seed "$3" "${@:4}"
     touch "$DATA/$1/.complete"
   fi
 }
-make_set "$TRAIN_SET" "$TRAIN_COUNT" "$TRAIN_SEED"
-make_set val "$VAL_COUNT" 2
-make_set test "$TEST_COUNT" 3
+make_set "$TRAIN_SET" "$TRAIN_COUNT" "$TRAIN_SEED" "${style_args[@]}"
+make_set val "$VAL_COUNT" 2 "${style_args[@]}"
+make_set test "$TEST_COUNT" 3 "${style_args[@]}"
+if [ -n "$STYLE" ]; then
+  make_set test_heldout "$HELDOUT_COUNT" 5 --style heldout --negatives-fraction "$NEGATIVES" \
+    --single-step-fraction "$SINGLE_STEPS"
+fi
 
 resume=()
 if [ -f "$RUN/last.pt" ]; then
@@ -54,3 +73,7 @@ python3 -m training.train --data "$DATA/$TRAIN_SET" --val "$DATA/val" --width 0.
 python3 -m training.export --checkpoint "$RUN/best.pt" --out "$MODEL_OUT" \
   --training-data "${TRAINING_DATA:-stairnet_synth dataset --count $TRAIN_COUNT --seed $TRAIN_SEED (generated stairs)}"
 python3 -m training.evaluate --model "$MODEL_OUT" --data "$DATA/test" --json "${MODEL_OUT%.onnx}.metrics.json"
+if [ -n "$STYLE" ]; then
+  python3 -m training.evaluate --model "$MODEL_OUT" --data "$DATA/test_heldout" \
+    --json "${MODEL_OUT%.onnx}.heldout_style.metrics.json"
+fi
