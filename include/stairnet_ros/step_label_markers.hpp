@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include <ros/publisher.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "stairnet_ros/StairModel.h"
@@ -9,7 +10,7 @@
 namespace stairnet_ros {
 
 // "step 2: rise 172 mm, run 281 mm" ("-" where a value is not measured); the number is
-// StairStep.index (0 = the step nearest the robot).
+// StairStep.index (0: the first step in walking order).
 std::string stepLabelText(const StairStep& step);
 
 // The ~step_labels markers of one frame, all with the input stamp. First a DELETEALL (so the
@@ -21,5 +22,9 @@ std::string stepLabelText(const StairStep& step);
 // the two labels of a step do not overlap. Ids are the step indices.
 void buildStepLabelMarkers(const StairModel& model, const StairModel* tracked,
                            visualization_msgs::MarkerArray& markers);
+
+// Builds and publishes them on `publisher` (~step_labels) while it has subscribers.
+void publishStepLabels(const ros::Publisher& publisher, const StairModel& model,
+                       const StairModel* tracked);
 
 }  // namespace stairnet_ros

@@ -232,9 +232,9 @@ void StairNetNodelet::advertiseOutputs() {
 bool StairNetNodelet::anyOutputSubscribed() const {
   return model_pub_.getNumSubscribers() > 0 || tracked_pub_.getNumSubscribers() > 0 ||
          markers_pub_.getNumSubscribers() > 0 || footholds_pub_.getNumSubscribers() > 0 ||
-         step_labels_pub_.getNumSubscribers() > 0 || riser_pub_.getNumSubscribers() > 0 ||
-         tread_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0 ||
-         depth_estimate_pub_.getNumSubscribers() > 0;
+         riser_pub_.getNumSubscribers() > 0 || tread_pub_.getNumSubscribers() > 0 ||
+         debug_pub_.getNumSubscribers() > 0 || depth_estimate_pub_.getNumSubscribers() > 0 ||
+         step_labels_pub_.getNumSubscribers() > 0;
 }
 
 void StairNetNodelet::connectCb() {
@@ -651,11 +651,7 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   if (tracked && tracked_pub_.getNumSubscribers() > 0) tracked_pub_.publish(tracked);
   if (markers) markers_pub_.publish(markers);
   if (footholds) footholds_pub_.publish(footholds);
-  if (with_depth && geometry_ && step_labels_pub_.getNumSubscribers() > 0) {
-    auto labels = boost::make_shared<visualization_msgs::MarkerArray>();
-    buildStepLabelMarkers(*model, tracked.get(), *labels);
-    step_labels_pub_.publish(labels);
-  }
+  if (with_depth && geometry_) publishStepLabels(step_labels_pub_, *model, tracked.get());
   if (riser_cloud) riser_pub_.publish(riser_cloud);
   if (tread_cloud) tread_pub_.publish(tread_cloud);
   if (debug_image) debug_pub_.publish(debug_image);

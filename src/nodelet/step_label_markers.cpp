@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <Eigen/Geometry>
+#include <boost/make_shared.hpp>
 
 #include "stairnet/debug_overlay.hpp"
 #include "stairnet_ros/message_conversions.hpp"
@@ -72,6 +73,15 @@ void buildStepLabelMarkers(const StairModel& model, const StairModel* tracked,
   appendLabels(model, "step_labels", false, color(1.0f, 0.85f, 0.4f, 1.0f), markers);
   if (tracked)
     appendLabels(*tracked, "tracked_step_labels", true, color(0.75f, 1.0f, 0.75f, 1.0f), markers);
+}
+
+void publishStepLabels(const ros::Publisher& publisher, const StairModel& model,
+                       const StairModel* tracked) {
+  if (publisher.getNumSubscribers() == 0) return;
+  // A fresh message: intra-process subscribers keep the published pointer.
+  auto labels = boost::make_shared<visualization_msgs::MarkerArray>();
+  buildStepLabelMarkers(model, tracked, *labels);
+  publisher.publish(labels);
 }
 
 }  // namespace stairnet_ros
