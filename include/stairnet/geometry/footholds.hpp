@@ -25,6 +25,11 @@ struct FootholdParams {
 // "side_margin", "sigma_k", "min_depth"), its value in *value; nullptr when all are valid.
 const char* invalidFootholdParam(const FootholdParams& params, double* value = nullptr);
 
+// An edge (nosing, or a back edge that was seen) known worse than this (one sigma, metres)
+// leaves no usable region: at k = 2 the inset alone would be 6 cm, and such sigmas come from a
+// flight that disagrees with itself (a misplaced step, a pulled climbing direction).
+constexpr double kMaxEdgeStddev = 0.03;
+
 // Same values as StairStep.msg's FOOTHOLD_* constants.
 enum class FootholdStatus : std::uint8_t {
   kOk = 0,
@@ -32,6 +37,7 @@ enum class FootholdStatus : std::uint8_t {
   kTooShallow = 2,      // shallower than min_depth
   kBackEdgeHidden = 3,  // the next riser was not seen: the region ends where the view does
   kNoTread = 4,         // the tread's extent is unknown (no run, tread not seen)
+  kUncertain = 5,       // an edge is known worse than kMaxEdgeStddev: no usable region
 };
 const char* footholdStatusName(FootholdStatus status);
 
@@ -56,9 +62,11 @@ struct Foothold {
   bool usable() const { return has_region && status == FootholdStatus::kOk; }
 };
 
-// The footholds of every step of `estimate`, in its step order. Edges marked *_at_border are
-// where the view ends, not the tread's: no margin from them (the tread goes on), and a hidden
-// back edge flags the region.
+// The footholds of every step of `estimate`, in its step order, with the edge uncertainties of
+// edgeUncertainties (the steps' own sigmas plus the flight's yaw and lattice disagreement).
+// Sides marked *_at_border are where the view ends: the region stops there, inset by the side
+// margin; a hidden back edge flags the region (kBackEdgeHidden), a nosing or seen back edge
+// with a sigma above kMaxEdgeStddev too (kUncertain).
 void computeFootholds(const StairEstimate& estimate, const FootholdParams& params,
                       std::vector<Foothold>& footholds);
 

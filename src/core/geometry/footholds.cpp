@@ -3,6 +3,8 @@
 #include <cmath>
 #include <utility>
 
+#include "stairnet/geometry/edge_uncertainty.hpp"
+
 namespace stairnet {
 
 namespace {
@@ -36,6 +38,8 @@ const char* footholdStatusName(FootholdStatus status) {
       return "too shallow";
     case FootholdStatus::kBackEdgeHidden:
       return "back edge hidden";
+    case FootholdStatus::kUncertain:
+      return "edge too uncertain";
     case FootholdStatus::kNoTread:
       break;
   }
@@ -45,6 +49,8 @@ const char* footholdStatusName(FootholdStatus status) {
 void computeFootholds(const StairEstimate& estimate, const FootholdParams& params,
                       std::vector<Foothold>& footholds) {
   footholds.resize(estimate.steps.size());
+  std::vector<EdgeUncertainty> sigmas;
+  edgeUncertainties(estimate, sigmas);
   for (std::size_t i = 0; i < estimate.steps.size(); ++i) {
     const StairStepEstimate& step = estimate.steps[i];
     Foothold& foothold = footholds[i];
@@ -71,17 +77,18 @@ void computeFootholds(const StairEstimate& estimate, const FootholdParams& param
     foothold.tread_polygon = {corner(0.0, 0.0), corner(tread_depth, 0.0),
                               corner(tread_depth, nosing_length), corner(0.0, nosing_length)};
 
-    // Insets from each edge. Where the view ends (the image border) there is no edge to widen
-    // by its uncertainty: a side keeps the plain margin (the true side may lie just beyond the
-    // view), a hidden back edge none (the region ends at what was seen, and is flagged).
+    // Insets from each edge, each widened by its calibrated uncertainty (edgeUncertainties).
+    // Where the view ends (the image border) the tread may go on: a side there keeps the
+    // margin and the widening (the visible end is known only to its sigma, and the true side
+    // may lie just beyond it); a hidden back edge gets none (the region ends at what was seen,
+    // and is flagged).
+    const EdgeUncertainty& sigma = sigmas[i];
     const double k = params.sigma_k;
-    const double front = params.front_margin + widening(k, step.nosing_stddev);
+    const double front = params.front_margin + widening(k, sigma.nosing);
     const bool back_hidden = !back_known && step.back_at_border;
-    const double back = back_hidden ? 0.0 : params.back_margin + widening(k, step.back_stddev);
-    const double right = params.side_margin +
-                         (step.start_side_at_border ? 0.0 : widening(k, step.start_side_stddev));
-    const double left =
-        params.side_margin + (step.end_side_at_border ? 0.0 : widening(k, step.end_side_stddev));
+    const double back = back_hidden ? 0.0 : params.back_margin + widening(k, sigma.back);
+    const double right = params.side_margin + widening(k, sigma.start_side);
+    const double left = params.side_margin + widening(k, sigma.end_side);
     const double x0 = front, x1 = tread_depth - back;
     const double y0 = right, y1 = nosing_length - left;
     if (!(x1 > x0) || !(y1 > y0)) {
@@ -97,6 +104,8 @@ void computeFootholds(const StairEstimate& estimate, const FootholdParams& param
     foothold.centre_end = corner(middle, y1);
     if (foothold.depth < params.min_depth) {
       foothold.status = FootholdStatus::kTooShallow;
+    } else if (sigma.nosing > kMaxEdgeStddev || (!back_hidden && sigma.back > kMaxEdgeStddev)) {
+      foothold.status = FootholdStatus::kUncertain;
     } else if (back_hidden) {
       foothold.status = FootholdStatus::kBackEdgeHidden;
     } else {

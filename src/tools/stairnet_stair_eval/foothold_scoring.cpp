@@ -4,35 +4,59 @@
 #include <cmath>
 #include <cstdio>
 
-#include "stairnet/synth/stair_geometry.hpp"
-
 namespace stairnet {
 namespace eval {
 
 double FootholdScore::safePercent() const { return regions > 0 ? 100.0 * safe / regions : NAN; }
 
-double FootholdScore::medianAreaPercent() const {
-  if (area_fractions.empty()) return NAN;
-  std::vector<double> values = area_fractions;
+namespace {
+
+double medianPercent(std::vector<double> values) {
+  if (values.empty()) return NAN;
   const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), mid, values.end());
   return 100.0 * *mid;
 }
 
-FootholdScorer::FootholdScorer(FootholdParams params, double min_distance, double max_distance)
-    : params_(params), min_distance_(min_distance), max_distance_(max_distance) {}
+}  // namespace
 
-void FootholdScorer::add(const synth::SyntheticFrame& frame, const StairEstimate& estimate) {
+double FootholdScore::medianAreaPercent() const { return medianPercent(area_fractions); }
+
+double FootholdScore::medianAllAreaPercent() const { return medianPercent(all_area_fractions); }
+
+FootholdScorer::FootholdScorer(FootholdParams params, double min_distance, double max_distance)
+    : params_(params),
+      min_distance_(min_distance),
+      max_distance_(max_distance),
+      breakdown_(params.sigma_k) {}
+
+void FootholdScorer::add(const synth::SyntheticFrame& frame, const StairEstimate& estimate,
+                         int scene, std::FILE* csv, const std::string& source) {
   const double distance = frame.parameters.camera.distance;
   if (!(distance >= min_distance_ && distance < max_distance_)) return;
   ++score_.frames;
   if (!estimate.detected) return;
   computeFootholds(estimate, params_, footholds_);
+  edgeUncertainties(estimate, sigmas_);
   const synth::StairShape& shape = frame.geometry.shape;
-  const synth::StairLayout layout(shape);
   const Eigen::Isometry3d stair_from_world = frame.geometry.world_from_stair.inverse();
-  for (const Foothold& foothold : footholds_) {
+  for (std::size_t i = 0; i < footholds_.size(); ++i) {
+    const Foothold& foothold = footholds_[i];
+    const StairStepEstimate& step = estimate.steps[i];
+    const FootholdCheck check =
+        checkFoothold(foothold, step, shape, stair_from_world, params_, kFootholdHeightTolerance);
+    breakdown_.add(check, foothold, sigmas_[i]);
+    if (csv) {
+      writeFootholdCsvRow(csv, source, scene, frame.world_from_camera.translation(), estimate,
+                          foothold, step, check);
+    }
     ++score_.steps;
+    // The true safe area of the tread the step is on (none: a false step, no area to lose).
+    const double safe_area = check.safe_area;
+    const double fraction = safe_area > 0.0 ? foothold.depth * foothold.width / safe_area : 0.0;
+    if (safe_area > 0.0) {
+      score_.all_area_fractions.push_back(foothold.usable() && check.safe() ? fraction : 0.0);
+    }
     if (!foothold.has_region) {
       ++score_.empty;
       continue;
@@ -42,25 +66,8 @@ void FootholdScorer::add(const synth::SyntheticFrame& frame, const StairEstimate
       continue;
     }
     ++score_.regions;
-    // The true tread: the one whose height is nearest the region's (0 is the floor: no tread).
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& corner : foothold.region)
-      centre += 0.25 * (stair_from_world * corner);
-    const int k = static_cast<int>(std::lround(centre.z() / shape.rise)) + 1;
-    if (k < 1 || k > shape.step_count) continue;
-    const double front = layout.nosingX(k) + params_.front_margin;
-    const double back = layout.treadEndX(k) - params_.back_margin;
-    const double side = layout.halfWidth() - params_.side_margin;
-    bool safe = true;
-    for (const Eigen::Vector3d& world_corner : foothold.region) {
-      const Eigen::Vector3d c = stair_from_world * world_corner;
-      safe = safe && std::abs(c.z() - layout.treadHeight(k)) <= kFootholdHeightTolerance &&
-             c.x() >= front && c.x() <= back && std::abs(c.y()) <= side;
-    }
-    score_.safe += safe;
-    const double safe_area = std::max(0.0, back - front) * std::max(0.0, 2.0 * side);
-    if (safe_area > 0.0)
-      score_.area_fractions.push_back(foothold.depth * foothold.width / safe_area);
+    score_.safe += check.safe();
+    if (check.tread >= 1 && safe_area > 0.0) score_.area_fractions.push_back(fraction);
   }
 }
 
@@ -86,10 +93,12 @@ std::string FootholdScorer::json() const {
          ", \"flagged\": " + std::to_string(score_.flagged) +
          ", \"empty\": " + std::to_string(score_.empty) +
          ", \"safe_percent\": " + number(score_.safePercent()) +
-         ", \"median_area_percent\": " + number(score_.medianAreaPercent()) + "}";
+         ", \"median_area_percent\": " + number(score_.medianAreaPercent()) +
+         ", \"median_area_withheld_as_zero_percent\": " + number(score_.medianAllAreaPercent()) +
+         ", \"breakdown\": " + breakdown_.json() + "}";
 }
 
-bool reportFootholds(const std::vector<FootholdSource>& sources) {
+bool reportFootholds(const std::vector<FootholdSource>& sources, bool breakdown) {
   std::printf("\nfootholds at 0.5-3 m (default margins; usable regions, i.e. without a flag):\n");
   bool pass = true;
   std::string targets;
@@ -106,8 +115,12 @@ bool reportFootholds(const std::vector<FootholdSource>& sources) {
   for (const FootholdSource& source : sources) {
     if (!source.scorer) continue;
     const FootholdScore& s = source.scorer->score();
-    std::printf("  %s: %d frames, %d steps: %d usable regions (%d safe), %d flagged, %d empty\n",
-                source.name.c_str(), s.frames, s.steps, s.regions, s.safe, s.flagged, s.empty);
+    std::printf(
+        "  %s: %d frames, %d steps: %d usable regions (%d safe), %d flagged, %d empty; "
+        "median area with withheld and unsafe regions as 0: %.1f %%\n",
+        source.name.c_str(), s.frames, s.steps, s.regions, s.safe, s.flagged, s.empty,
+        s.medianAllAreaPercent());
+    if (breakdown) source.scorer->breakdown().print(source.name);
   }
   std::printf("foothold targets 0.5-3 m: safe >= 99 %%, %s: %s\n", targets.c_str(),
               pass ? "PASS" : "MISSED");

@@ -1,8 +1,10 @@
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "foothold_breakdown.hpp"
 #include "stairnet/geometry/footholds.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
 #include "stairnet/synth/frame_generator.hpp"
@@ -25,9 +27,13 @@ struct FootholdScore {
   int flagged = 0;  // steps with a region that carries a flag (too shallow, back edge hidden)
   int empty = 0;    // steps whose margins left no region, or without a known tread
   std::vector<double> area_fractions;  // per usable region on a true tread
+  // Per step on a true tread, usable or not: a flagged, empty or unsafe region counts as 0
+  // (withholding a region costs area).
+  std::vector<double> all_area_fractions;
 
   double safePercent() const;
   double medianAreaPercent() const;
+  double medianAllAreaPercent() const;
 };
 
 // Scores one source's footholds on frames whose camera is within [min_distance, max_distance)
@@ -38,8 +44,11 @@ class FootholdScorer {
   explicit FootholdScorer(FootholdParams params = {}, double min_distance = 0.5,
                           double max_distance = 3.0);
 
-  void add(const synth::SyntheticFrame& frame, const StairEstimate& estimate);
+  // csv (optional): one row per step (writeFootholdCsvRow), labelled source and scene.
+  void add(const synth::SyntheticFrame& frame, const StairEstimate& estimate, int scene = -1,
+           std::FILE* csv = nullptr, const std::string& source = "");
   const FootholdScore& score() const { return score_; }
+  const FootholdBreakdown& breakdown() const { return breakdown_; }
   // "foothold <source>: safe 99.6 %, area 74.2 %"
   std::string line(const std::string& source) const;
   // The score as a JSON object.
@@ -49,7 +58,9 @@ class FootholdScorer {
   FootholdParams params_;
   double min_distance_, max_distance_;
   FootholdScore score_;
+  FootholdBreakdown breakdown_;
   std::vector<Foothold> footholds_;
+  std::vector<EdgeUncertainty> sigmas_;
 };
 
 // One source's footholds and its median-area target (percent).
@@ -60,8 +71,9 @@ struct FootholdSource {
 };
 
 // Prints one "foothold <source>: ..." line per source that ran, their counts, and whether the
-// targets (safe >= 99 %, each source's area target) are met; returns whether they are.
-bool reportFootholds(const std::vector<FootholdSource>& sources);
+// targets (safe >= 99 %, each source's area target) are met; returns whether they are. With
+// breakdown, also why regions are unsafe and the edges' errors against their sigmas.
+bool reportFootholds(const std::vector<FootholdSource>& sources, bool breakdown = false);
 
 }  // namespace eval
 }  // namespace stairnet

@@ -43,6 +43,7 @@ struct Options {
   std::string model;
   std::string device = "cpu";
   std::string json;
+  std::string foothold_csv;  // one row per estimated step, both sources
   int stride = 1;
   bool gt_lines = false;
   bool extend_flight = true;
@@ -63,7 +64,7 @@ void usage() {
          "                           [--stride K] [--gt-lines] [--no-extension] [--no-relabel]\n"
          "                           [--surface-source fused|network|depth] [--non-stair N]\n"
          "                           [--single-steps N] [--top-edge N] [--json OUT]\n"
-         "                           [--verbose]\n"
+         "                           [--foothold-breakdown CSV] [--verbose]\n"
          "  --scenes N   generated scenes (default 200)\n"
          "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
          "  --model F    also evaluate the network's masks and lines (skipped if F is absent)\n"
@@ -75,7 +76,9 @@ void usage() {
          "  --non-stair N     scenes without a stair for the false stairs (make eval: 200)\n"
          "  --single-steps N  single steps and curbs, one-step stairs (make eval: 50)\n"
          "  --top-edge N      descending views from 2-4 m, drop-offs (make eval: 100)\n"
-         "  --json OUT   write the rows as JSON\n";
+         "  --json OUT   write the rows as JSON\n"
+         "  --foothold-breakdown CSV  one row per estimated step at 0.5-3 m: its foothold against\n"
+         "               the true tread (slacks, edge errors and sigmas)\n";
 }
 
 Options parse(int argc, char** argv) {
@@ -96,6 +99,8 @@ Options parse(int argc, char** argv) {
       o.device = value();
     } else if (arg == "--json") {
       o.json = value();
+    } else if (arg == "--foothold-breakdown") {
+      o.foothold_csv = value();
     } else if (arg == "--stride") {
       o.stride = std::stoi(value());
     } else if (arg == "--gt-lines") {
@@ -397,6 +402,12 @@ int run(const Options& options) {
   std::vector<eval::FrameResult> gt_results, net_results;
   // Footholds per source, at the targets' 0.5-3 m.
   eval::FootholdScorer gt_footholds, net_footholds;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> foothold_csv(nullptr, &std::fclose);
+  if (!options.foothold_csv.empty()) {
+    foothold_csv.reset(std::fopen(options.foothold_csv.c_str(), "w"));
+    if (!foothold_csv) throw std::runtime_error("cannot write " + options.foothold_csv);
+    eval::writeFootholdCsvHeader(foothold_csv.get());
+  }
   // The network's clouds as the node publishes them: the masks' points, and with ~filter_clouds
   // those on the estimated stair's surfaces.
   CloudPrecision mask_precision, filtered_precision;
@@ -430,7 +441,7 @@ int run(const Options& options) {
     eval::FrameResult result = compare(frame, truth, estimate, watch.lap());
     result.seed = seed;
     gt_results.push_back(result);
-    gt_footholds.add(frame, estimate);
+    gt_footholds.add(frame, estimate, i, foothold_csv.get(), "masks");
     if (options.verbose) {
       std::printf(
           "scene %3d seed %llu %s d %.2f vis %d -> det %d steps %d dir %s rise %.1f run %.1f "
@@ -467,7 +478,7 @@ int run(const Options& options) {
       filtered_precision += frame_precision;
       net.seed = seed;
       net_results.push_back(net);
-      net_footholds.add(frame, estimate);
+      net_footholds.add(frame, estimate, i, foothold_csv.get(), "network");
       if (options.only >= 0) {
         cv::Mat overlay = frame.bgr.clone();
         overlay.setTo(cv::Scalar(0, 0, 255), detection.class_mask == kRiser);
@@ -534,7 +545,8 @@ int run(const Options& options) {
   }
   // Footholds per source; reported, not (yet) part of the exit status.
   eval::reportFootholds({{"ground-truth-masks", &gt_footholds, 70.0},
-                         {"network", pipeline ? &net_footholds : nullptr, 50.0}});
+                         {"network", pipeline ? &net_footholds : nullptr, 50.0}},
+                        true);
   std::array<std::vector<eval::Row>, 3> source_rows;
   if (pipeline) source_rows = eval::printSourceTables(source_results);
   const eval::NonStairResults non_stair =

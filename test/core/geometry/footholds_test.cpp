@@ -135,18 +135,20 @@ TEST(Footholds, AHiddenBackEdgeEndsTheRegionAtTheVisiblePartAndFlagsIt) {
 
 TEST(Footholds, TheImageBorderIsNoEdge) {
   // The border cuts the tread at nosing_start's end: the region stops at the visible part, the
-  // plain side margin inside it (the true side may lie just beyond the view), but the border is
-  // no measured edge: its spread does not widen the margin, and nothing is flagged.
+  // side margin and the visible end's sigma inside it (the true side may lie just beyond the
+  // view), and nothing is flagged.
   StairEstimate estimate = oneStep();
   estimate.steps[0].start_side_stddev = 0.05;
   estimate.steps[0].end_side_stddev = 0.01;
   expectRegion(footholdOf(estimate), 0.04, 0.25, -0.5 + 0.05 + 0.1, 0.5 - 0.05 - 0.02);
   estimate.steps[0].start_side_at_border = true;
+  estimate.steps[0].nosing_start.y() = -0.4;  // where the view ends
   const Foothold f = footholdOf(estimate);
   EXPECT_EQ(f.status, FootholdStatus::kOk);
-  expectRegion(f, 0.04, 0.25, -0.45, 0.5 - 0.05 - 0.02);
+  EXPECT_NEAR(f.tread_polygon[0].y(), -0.4, 1e-12);
+  expectRegion(f, 0.04, 0.25, -0.4 + 0.05 + 0.1, 0.5 - 0.05 - 0.02);
   estimate.steps[0].end_side_at_border = true;
-  expectRegion(footholdOf(estimate), 0.04, 0.25, -0.45, 0.45);
+  expectRegion(footholdOf(estimate), 0.04, 0.25, -0.4 + 0.05 + 0.1, 0.5 - 0.05 - 0.02);
 }
 
 TEST(Footholds, FollowTheEstimateIntoAnotherFrame) {
@@ -284,11 +286,14 @@ TEST(Footholds, TheEstimatorMarksSidesSeenAndSidesCutByTheBorder) {
   const StairStepEstimate& first = cut.estimate.steps[0];
   EXPECT_TRUE(first.start_side_at_border);
   EXPECT_TRUE(first.end_side_at_border);
-  // The region spans the visible nosing less the plain side margins (no sigma at the border).
+  // The region spans the visible nosing less the side margins, each widened by k sigma of
+  // where the view ends.
   const Foothold& f = cut.footholds[0];
   ASSERT_TRUE(f.has_region);
+  const FootholdParams params;
   EXPECT_NEAR(f.width,
-              (first.nosing_end - first.nosing_start).norm() - 2 * FootholdParams().side_margin,
+              (first.nosing_end - first.nosing_start).norm() - 2 * params.side_margin -
+                  params.sigma_k * (first.start_side_stddev + first.end_side_stddev),
               1e-9);
   expectOnTrueTread(cut, f, 1);
 }

@@ -1,0 +1,84 @@
+#include "stairnet/geometry/edge_uncertainty.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace stairnet {
+
+namespace {
+
+double median(std::vector<double> values) {
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// RMS angle (radians) of the risers' horizontal normals about the climbing direction.
+double yawUncertainty(const StairEstimate& estimate) {
+  const Eigen::Vector3d x = estimate.climbDirection(), z = estimate.up();
+  const Eigen::Vector3d y = z.cross(x);
+  double sum = 0.0;
+  int count = 0;
+  for (const StairStepEstimate& step : estimate.steps) {
+    if (!step.has_riser) continue;
+    // Riser normals point downstairs.
+    const Eigen::Vector3d n = -step.riser_plane.normal;
+    const double angle = std::atan2(n.dot(y), n.dot(x));
+    if (!std::isfinite(angle)) continue;
+    sum += angle * angle;
+    ++count;
+  }
+  return count > 0 ? std::sqrt(sum / count) : 0.0;
+}
+
+// Each nosing's offset from the flight's lattice (the median run from the median start), in
+// climbing order of nosing_x; 0 with fewer than three steps (no redundancy).
+std::vector<double> latticeResiduals(const StairEstimate& estimate) {
+  const std::size_t n = estimate.steps.size();
+  std::vector<double> residuals(n, 0.0);
+  if (n < 3) return residuals;
+  std::vector<double> runs, starts;
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    runs.push_back(estimate.steps[i + 1].nosing_x - estimate.steps[i].nosing_x);
+  const double run = median(runs);
+  for (std::size_t i = 0; i < n; ++i)
+    starts.push_back(estimate.steps[i].nosing_x - static_cast<double>(i) * run);
+  const double start = median(starts);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = estimate.steps[i].nosing_x - start - static_cast<double>(i) * run;
+    residuals[i] = std::isfinite(r) ? r : 0.0;
+  }
+  return residuals;
+}
+
+}  // namespace
+
+void edgeUncertainties(const StairEstimate& estimate, std::vector<EdgeUncertainty>& out) {
+  const std::size_t n = estimate.steps.size();
+  out.assign(n, EdgeUncertainty());
+  const double yaw = yawUncertainty(estimate);
+  const std::vector<double> residuals = latticeResiduals(estimate);
+  const double climb_sign =
+      n >= 2 && estimate.steps[1].nosing_x < estimate.steps[0].nosing_x ? -1.0 : 1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const StairStepEstimate& step = estimate.steps[i];
+    EdgeUncertainty& e = out[i];
+    e.yaw_rad = yaw;
+    const double half_length = 0.5 * finiteOr((step.nosing_end - step.nosing_start).norm(), 0.0);
+    const double turn = yaw * half_length;
+    // The next step up the flight: the following one in walking order when ascending.
+    const std::ptrdiff_t next = static_cast<std::ptrdiff_t>(i) + (climb_sign > 0.0 ? 1 : -1);
+    const double next_residual = next >= 0 && next < static_cast<std::ptrdiff_t>(n)
+                                     ? residuals[static_cast<std::size_t>(next)]
+                                     : 0.0;
+    const auto combine = [](double a, double b, double c) {
+      return std::sqrt(a * a + b * b + c * c);
+    };
+    e.nosing = combine(finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
+    e.back = combine(finiteOr(step.back_stddev, 0.0), turn, next_residual);
+    e.start_side = finiteOr(step.start_side_stddev, 0.0);
+    e.end_side = finiteOr(step.end_side_stddev, 0.0);
+  }
+}
+
+}  // namespace stairnet

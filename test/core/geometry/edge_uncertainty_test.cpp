@@ -1,0 +1,126 @@
+#include "stairnet/geometry/edge_uncertainty.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "stairnet/geometry/footholds.hpp"
+
+namespace stairnet {
+namespace {
+
+// A hand-made ascending flight in a stair frame equal to the estimate's frame (x climbing, z
+// up): `count` steps 1 m wide, rise 0.17, run 0.28, each with a riser facing downstairs and
+// edge sigmas of 2 mm.
+StairEstimate flight(int count) {
+  StairEstimate estimate;
+  estimate.detected = true;
+  for (int i = 0; i < count; ++i) {
+    StairStepEstimate step;
+    step.index = i;
+    step.run = 0.28;
+    step.nosing_x = 0.28 * i;
+    step.height = 0.17 * i;
+    step.nosing_start = Eigen::Vector3d(step.nosing_x, -0.5, step.height);
+    step.nosing_end = Eigen::Vector3d(step.nosing_x, 0.5, step.height);
+    step.nosing_stddev = step.back_stddev = step.start_side_stddev = step.end_side_stddev = 0.002;
+    step.has_riser = true;
+    step.riser_plane.normal = -Eigen::Vector3d::UnitX();
+    estimate.steps.push_back(step);
+  }
+  estimate.step_count = count;
+  return estimate;
+}
+
+std::vector<EdgeUncertainty> sigmasOf(const StairEstimate& estimate) {
+  std::vector<EdgeUncertainty> sigmas;
+  edgeUncertainties(estimate, sigmas);
+  EXPECT_EQ(sigmas.size(), estimate.steps.size());
+  return sigmas;
+}
+
+TEST(EdgeUncertainty, ARegularFlightKeepsItsStepsOwnSigmas) {
+  for (const EdgeUncertainty& e : sigmasOf(flight(4))) {
+    EXPECT_NEAR(e.nosing, 0.002, 1e-12);
+    EXPECT_NEAR(e.back, 0.002, 1e-12);
+    EXPECT_NEAR(e.start_side, 0.002, 1e-12);
+    EXPECT_NEAR(e.end_side, 0.002, 1e-12);
+    EXPECT_NEAR(e.yaw_rad, 0.0, 1e-12);
+  }
+}
+
+TEST(EdgeUncertainty, RisersTurnedFromTheClimbingDirectionAddTheYawAtTheNosingsEnds) {
+  // Every riser 0.02 rad off the climbing direction: the direction is off by that much, and
+  // the ends of a 1 m nosing by 0.5 m x 0.02 = 1 cm.
+  StairEstimate estimate = flight(3);
+  const double angle = 0.02;
+  for (StairStepEstimate& step : estimate.steps)
+    step.riser_plane.normal = -Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+  for (const EdgeUncertainty& e : sigmasOf(estimate)) {
+    EXPECT_NEAR(e.yaw_rad, angle, 1e-9);
+    EXPECT_NEAR(e.nosing, std::hypot(0.002, 0.01), 1e-9);
+    EXPECT_NEAR(e.back, std::hypot(0.002, 0.01), 1e-9);
+    EXPECT_NEAR(e.start_side, 0.002, 1e-12);  // the turn moves the ends along the climb
+  }
+  // Risers either side of the direction by the same angle: the RMS, as the spread.
+  estimate.steps[1].riser_plane.normal = -Eigen::Vector3d(std::cos(angle), -std::sin(angle), 0.0);
+  EXPECT_NEAR(sigmasOf(estimate)[0].yaw_rad, angle, 1e-9);
+  // Steps without a riser say nothing about the direction.
+  for (StairStepEstimate& step : estimate.steps) step.has_riser = false;
+  EXPECT_NEAR(sigmasOf(estimate)[0].yaw_rad, 0.0, 1e-12);
+}
+
+TEST(EdgeUncertainty, ANosingOffTheFlightsLatticeIsKnownNoBetterThanItsOffset) {
+  // The third of five nosings 3 cm too far forward: its nosing sigma is at least 3 cm, and so
+  // is the back edge of the step below it (its back edge is that nosing).
+  StairEstimate estimate = flight(5);
+  estimate.steps[2].nosing_x -= 0.03;
+  const std::vector<EdgeUncertainty> sigmas = sigmasOf(estimate);
+  EXPECT_NEAR(sigmas[2].nosing, std::hypot(0.002, 0.03), 1e-9);
+  EXPECT_NEAR(sigmas[1].back, std::hypot(0.002, 0.03), 1e-9);
+  EXPECT_NEAR(sigmas[1].nosing, 0.002, 1e-9);
+  EXPECT_NEAR(sigmas[2].back, 0.002, 1e-9);
+  EXPECT_NEAR(sigmas[4].nosing, 0.002, 1e-9);
+  // Two steps give no redundancy: nothing is added.
+  StairEstimate two = flight(2);
+  two.steps[1].nosing_x -= 0.03;
+  EXPECT_NEAR(sigmasOf(two)[1].nosing, 0.002, 1e-12);
+}
+
+TEST(EdgeUncertainty, ADescendingFlightsBackEdgeIsTheNosingBeforeItInWalkingOrder) {
+  // Walking order goes down: step 0 is the top, nosing_x falls. The back edge of step 2 is
+  // step 1's nosing.
+  StairEstimate estimate = flight(5);
+  for (StairStepEstimate& step : estimate.steps) step.nosing_x = -step.nosing_x;
+  estimate.steps[1].nosing_x += 0.03;
+  const std::vector<EdgeUncertainty> sigmas = sigmasOf(estimate);
+  EXPECT_NEAR(sigmas[1].nosing, std::hypot(0.002, 0.03), 1e-9);
+  EXPECT_NEAR(sigmas[2].back, std::hypot(0.002, 0.03), 1e-9);
+  EXPECT_NEAR(sigmas[0].back, 0.002, 1e-9);
+}
+
+TEST(EdgeUncertainty, FootholdsWidenByTheCalibratedSigmasAndWithholdTooUncertainEdges) {
+  StairEstimate estimate = flight(5);
+  std::vector<Foothold> footholds;
+  computeFootholds(estimate, FootholdParams(), footholds);
+  ASSERT_EQ(footholds.size(), 5u);
+  // Step 1: front 0.28 + 0.04 + 2 x 0.002, back 0.56 - 0.03 - 2 x 0.002.
+  EXPECT_NEAR(footholds[1].region[0].x(), 0.324, 1e-9);
+  EXPECT_NEAR(footholds[1].region[1].x(), 0.526, 1e-9);
+  EXPECT_EQ(footholds[1].status, FootholdStatus::kOk);
+  // The third nosing 4 cm off the lattice: beyond kMaxEdgeStddev, its region and the one
+  // whose back edge it is are withheld; the others stay usable.
+  estimate.steps[2].nosing_x -= 0.04;
+  computeFootholds(estimate, FootholdParams(), footholds);
+  EXPECT_EQ(footholds[2].status, FootholdStatus::kUncertain);
+  EXPECT_EQ(footholds[1].status, FootholdStatus::kUncertain);
+  EXPECT_TRUE(footholds[2].has_region);
+  EXPECT_FALSE(footholds[2].usable());
+  EXPECT_EQ(footholds[0].status, FootholdStatus::kOk);
+  EXPECT_EQ(footholds[3].status, FootholdStatus::kOk);
+  EXPECT_STREQ(footholdStatusName(FootholdStatus::kUncertain), "edge too uncertain");
+}
+
+}  // namespace
+}  // namespace stairnet
