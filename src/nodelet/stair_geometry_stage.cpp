@@ -110,6 +110,12 @@ StairGeometryParams readStairGeometryParams(const ros::NodeHandle& nh) {
   } else {
     ROS_ERROR("stair geometry: %s; using the default foothold parameters",
               foothold_problem.c_str());
+    // The parameter server reports the values in force.
+    nh.setParam("foothold_front_margin", p.footholds.front_margin);
+    nh.setParam("foothold_back_margin", p.footholds.back_margin);
+    nh.setParam("foothold_side_margin", p.footholds.side_margin);
+    nh.setParam("foothold_sigma_k", p.footholds.sigma_k);
+    nh.setParam("min_foothold_depth", p.footholds.min_depth);
   }
   if (!(p.model.min_rise > 0.0 && p.model.min_rise < p.model.max_rise && p.model.min_run > 0.0 &&
         p.model.min_run < p.model.max_run)) {

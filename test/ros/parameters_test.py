@@ -51,6 +51,12 @@ class Parameters(unittest.TestCase):
         self.assertIs(rospy.get_param("/renamed/enable_tracking"), False)
         self.assertIs(rospy.get_param("/defaults/enable_cloud_filter"), False)
 
+    def test_invalid_foothold_margins_at_start_up_are_refused(self):
+        wait_for("/bad_footholds/linker_confidence")  # started: dynamic_reconfigure is up
+        self.assertAlmostEqual(rospy.get_param("/bad_footholds/foothold_front_margin"), 0.04)
+        self.assertAlmostEqual(rospy.get_param("/bad_footholds/foothold_sigma_k"), 2.0)
+        self.assertAlmostEqual(rospy.get_param("/bad_footholds/foothold_back_margin"), 0.03)
+
 
 if __name__ == "__main__":
     rospy.init_node("parameters_test")
