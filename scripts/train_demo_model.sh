@@ -6,6 +6,7 @@
 #   EPOCHS=30 scripts/train_demo_model.sh  # more epochs
 #   TRAIN_SEED=4 EPOCHS=20 scripts/train_demo_model.sh  # go on with fresh frames (less overfitting)
 #   STYLE=train DATA=build/dr_data RUN=runs/dr scripts/train_demo_model.sh  # domain-randomized
+#   INIT=models/training/stairnet_v3_demo_last.pt ...  # fine-tune from those weights (fresh run)
 #
 # STYLE=train: train and validation sets with --style train --negatives-fraction 0.15
 # --single-step-fraction 0.05 (NEGATIVES, SINGLE_STEPS), the test set likewise, plus a held-out
@@ -67,6 +68,8 @@ fi
 resume=()
 if [ -f "$RUN/last.pt" ]; then
   resume=(--resume "$RUN/last.pt")
+elif [ -n "${INIT:-}" ]; then
+  resume=(--init "$INIT")
 fi
 python3 -m training.train --data "$DATA/$TRAIN_SET" --val "$DATA/val" --width 0.25 --input-size 256 \
   --epochs "$EPOCHS" --lr "$LR" --lr-step "$LR_STEP" --device cpu --threads "$THREADS" --seed 0 --out "$RUN" "${resume[@]}"

@@ -49,6 +49,8 @@ def parse_args(argv=None):
     p.add_argument("--device", default="cuda" if torch.cuda.is_available() else "cpu")
     p.add_argument("--out", default="runs/stairnet", help="output folder")
     p.add_argument("--resume", help="checkpoint to continue from (e.g. OUT/last.pt)")
+    p.add_argument("--init", help="fine-tune: start from this checkpoint's weights and location "
+                   "weights, with a fresh optimizer, lr schedule, epoch count and best IoU")
     p.add_argument("--max-train-images", type=int, help="use only the first N training images")
     p.add_argument("--max-val-images", type=int, help="use only the first N validation images")
     p.add_argument("--threads", type=int, help="torch CPU threads")
@@ -147,9 +149,12 @@ def main(argv=None):
 
     start_epoch, history, best_iou = 0, [], -1.0
     lambdas = (LAMBDA_START, LAMBDA_START)
+    if args.resume and args.init:
+        raise SystemExit("train: give --resume or --init, not both")
     resume = torch.load(args.resume, map_location="cpu") if args.resume else None
-    if resume:
-        args.width, args.input_size = resume["width"], resume["input_size"]
+    init = torch.load(args.init, map_location="cpu") if args.init else None
+    if resume or init:
+        args.width, args.input_size = (resume or init)["width"], (resume or init)["input_size"]
     model = StairNetV3(args.width, args.input_size).to(device)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr, weight_decay=args.weight_decay)
     scheduler = torch.optim.lr_scheduler.StepLR(optimizer, args.lr_step, gamma=0.5)
@@ -160,6 +165,13 @@ def main(argv=None):
         start_epoch, history = resume["epoch"], resume["history"]
         best_iou, lambdas = resume["best_iou"], tuple(resume["lambdas"])
         print(f"resumed {args.resume} after epoch {start_epoch}")
+    if init:
+        # The weights and the loss's location weights carry over; the schedule restarts, and
+        # best.pt is chosen on this run's validation set only.
+        model.load_state_dict(init["model"])
+        lambdas = tuple(init["lambdas"])
+        print(f"fine-tuning from {args.init} (trained {init['epoch']} epochs on "
+              f"{init.get('training_data', 'unknown data')})")
     print(f"StairNetV3 width {args.width} input {args.input_size}: "
           f"{count_parameters(model) / 1e6:.2f} M parameters; {len(train_set)} training, "
           f"{len(val_set)} validation images; device {device}")

@@ -72,3 +72,26 @@ def test_train_resume_export_evaluate(tiny_dataset, tmp_path, capsys):
                                                          "pa", "mpa"}
     result = evaluate.evaluate_onnx(onnx_path, tiny_dataset, progress=False)
     assert result["images"] == 4 and 0 <= result["pa"] <= 1
+
+
+def test_fine_tune_starts_from_the_weights_with_a_fresh_schedule(tiny_dataset, tmp_path, capsys):
+    first, tuned = str(tmp_path / "first"), str(tmp_path / "tuned")
+    common = ["--data", tiny_dataset, "--width", "0.0625", "--input-size", "64",
+              "--batch-size", "2", "--device", "cpu", "--workers", "0", "--threads", "1"]
+    train.main(common + ["--epochs", "2", "--out", first])
+    source = torch.load(os.path.join(first, "last.pt"), map_location="cpu")
+    train.main(common + ["--epochs", "1", "--out", tuned, "--init",
+                         os.path.join(first, "last.pt"), "--lr", "0"])
+    tuned_ckpt = torch.load(os.path.join(tuned, "last.pt"), map_location="cpu")
+    assert tuned_ckpt["epoch"] == 1  # the count restarts
+    assert [h["epoch"] for h in tuned_ckpt["history"]] == [1]
+    assert os.path.exists(os.path.join(tuned, "best.pt"))  # best IoU restarts too
+    # lr 0: Adam leaves the weights alone, so they are the source's (BatchNorm running stats
+    # move in train mode, so compare the convolution weights only).
+    for name, value in source["model"].items():
+        if name.endswith("weight") and value.dim() == 4:
+            assert torch.equal(value, tuned_ckpt["model"][name]), name
+    assert "fine-tuning from" in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        train.main(common + ["--epochs", "1", "--out", tuned, "--init", os.path.join(first, "last.pt"),
+                             "--resume", os.path.join(first, "last.pt")])
