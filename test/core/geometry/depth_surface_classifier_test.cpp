@@ -72,11 +72,11 @@ Agreement classifyScenes(int first, int count) {
 
 TEST(DepthSurfaceClassifier, AgreesWithTheGroundTruthOnGeneratedScenes) {
   // 40 scenes of the evaluator's set at 0.5-4 m, ascending and descending, D435i-like depth.
-  // Measured: tread 0.89, riser 0.45 (risers lose their edge bands and far, small risers),
-  // tread labelled riser 0.000, riser labelled tread 0.017.
+  // Measured: tread 0.89, riser 0.79 (risers lose their edge bands and far, small risers),
+  // tread labelled riser 0.000, riser labelled tread 0.009.
   const Agreement agreement = classifyScenes(0, 40);
   EXPECT_GT(agreement.treadRecall(), 0.85);
-  EXPECT_GT(agreement.riserRecall(), 0.40);
+  EXPECT_GT(agreement.riserRecall(), 0.72);
   EXPECT_LT(agreement.treadAsRiser(), 0.005);
   EXPECT_LT(agreement.riserAsTread(), 0.025);
 }
