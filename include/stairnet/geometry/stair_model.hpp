@@ -72,7 +72,7 @@ struct StairModelParams {
   // clouds; StairModelFusion reads this: the network's masks, the depth surface classifier's
   // labels (a depth-only stair needs two steps of consistent rise and run, or one step with its
   // riser and tread), or both fused. The network alone is the default: the fused model is slower
-  // and not yet better on every measure (docs/stair_model.md).
+  // and finds a few more single steps short (docs/stair_model.md).
   SurfaceSource surface_source = SurfaceSource::kNetwork;
   DepthSurfaceParams depth_surfaces;
   // The depth labels' clouds take every depth_cloud_stride-th pixel of every such row (their
