@@ -7,6 +7,7 @@
 
 #include "stairnet/camera_intrinsics.hpp"
 #include "stairnet/geometry/depth_chords.hpp"
+#include "stairnet/geometry/wall_vote_filter.hpp"
 
 namespace stairnet {
 
@@ -27,7 +28,14 @@ struct DepthSurfaceParams {
   // wide, and averaging along them cuts the noise where it is largest.
   int half_width = 1;
   int max_half_width = 4;
-  ChordVoteThresholds thresholds;
+  // A chord whose centre leaves it by up to this many metres per square metre of range still
+  // votes, however short it is: about three sigma of the depth noise of its points (the
+  // D435's sigma is about 0.002 z^2), which would otherwise make most short riser chords look
+  // bent at an edge.
+  float bend_noise_per_m2 = 0.006f;
+  // Treads also need a level normal (within about 25 degrees): the relabeler's one chord
+  // takes a side wall seen along its length for a floor.
+  ChordVoteThresholds thresholds{0.42f, 0.87f, 0.5f, 0.9f};
   // Votes are pooled over a window of cells, wide and low (stair surfaces are wide strips in the
   // image): a cell is tread (riser) where at least min_decided of the window's cells voted and
   // min_vote of those votes (net) are horizontal (vertical). Edges, holes and oblique or
@@ -36,6 +44,8 @@ struct DepthSurfaceParams {
   int window_cells_high = 3;
   float min_decided = 0.3f;
   float min_vote = 0.6f;
+  // Vertical surfaces taller than a step are walls, not risers (WallVoteFilter).
+  WallVoteFilterParams walls;
 };
 
 // Labels each pixel of an aligned depth image tread-like (horizontal), riser-like (vertical and
@@ -44,8 +54,12 @@ struct DepthSurfaceParams {
 // are not needed. Works at the depth image's own resolution. Buffers are kept between frames.
 class DepthSurfaceClassifier {
  public:
-  explicit DepthSurfaceClassifier(DepthSurfaceParams params = {}) : params_(params) {}
-  void setParams(const DepthSurfaceParams& params) { params_ = params; }
+  explicit DepthSurfaceClassifier(DepthSurfaceParams params = {})
+      : params_(params), wall_filter_(params.walls) {}
+  void setParams(const DepthSurfaceParams& params) {
+    params_ = params;
+    wall_filter_.setParams(params.walls);
+  }
   const DepthSurfaceParams& params() const { return params_; }
 
   // depth: CV_16UC1 mm or CV_32FC1 m with `intrinsics`; up_camera: the up direction in the
@@ -72,6 +86,9 @@ class DepthSurfaceClassifier {
   cv::Mat votes_;    // per cell: +1 horizontal, -1 vertical, 0 none; then pooled
   cv::Mat decided_;  // per cell: 1 where it voted; then pooled
   cv::Mat verdict_;  // per cell: the SurfaceClass its pixels take
+  cv::Mat points_;   // per cell: its centre's point (CV_32FC3; z 0 without depth)
+  cv::Mat normals_;  // per riser cell: its horizontal normal (CV_32FC3)
+  WallVoteFilter wall_filter_;
   std::string failure_;
   int tread_pixels_ = 0;
   int riser_pixels_ = 0;

@@ -26,12 +26,15 @@ int DepthSurfaceClassifier::vote(const cv::Mat& depth, const PinholeIntrinsics& 
   for (int cell_row = 0; cell_row < votes_.rows; ++cell_row) {
     float* vote_row = votes_.ptr<float>(cell_row);
     float* decided_row = decided_.ptr<float>(cell_row);
+    cv::Vec3f* point_row = points_.ptr<cv::Vec3f>(cell_row);
+    cv::Vec3f* normal_row = normals_.ptr<cv::Vec3f>(cell_row);
     const int row = (cell_row << shift) + half_cell;
     for (int cell_col = 0; cell_col < votes_.cols; ++cell_col) {
       const int col = (cell_col << shift) + half_cell;
       Eigen::Vector3f centre;
       if (!sampler.point(col, row, centre)) continue;
       ++with_depth;
+      point_row[cell_col] = cv::Vec3f(centre.x(), centre.y(), centre.z());
       const int k = std::min(
           max_offset,
           std::max(min_offset, static_cast<int>(std::lround(offset_per_metre * centre.z()))));
@@ -40,11 +43,14 @@ int DepthSurfaceClassifier::vote(const cv::Mat& depth, const PinholeIntrinsics& 
           max_half_width,
           std::max(min_half_width, static_cast<int>(std::lround(static_cast<float>(min_half_width) *
                                                                 range_factor))));
-      const float verdict =
-          chordVerdict(sampler, params_.thresholds, up_camera, col, row, k, centre, half_width);
+      const float bend_noise = params_.bend_noise_per_m2 * centre.z() * centre.z();
+      Eigen::Vector3f normal;
+      const float verdict = chordVerdict(sampler, params_.thresholds, up_camera, col, row, k,
+                                         centre, half_width, bend_noise, &normal);
       if (verdict == 0.0f) continue;
       vote_row[cell_col] = verdict;
       decided_row[cell_col] = 1.0f;
+      if (verdict < 0.0f) normal_row[cell_col] = cv::Vec3f(normal.x(), normal.y(), normal.z());
     }
   }
   return with_depth;
@@ -93,6 +99,9 @@ bool DepthSurfaceClassifier::classify(const cv::Mat& depth, const PinholeIntrins
   const Eigen::Vector3f up = (up_camera / up_norm).cast<float>();
 
   resetVoteGrids(depth.size(), gridShift(params_.grid), votes_, decided_);
+  points_.create(votes_.size(), CV_32FC3);
+  points_.setTo(cv::Scalar::all(0.0));
+  normals_.create(votes_.size(), CV_32FC3);
   const int with_depth = depth.type() == CV_16UC1 ? vote<std::uint16_t>(depth, intrinsics, up)
                                                   : vote<float>(depth, intrinsics, up);
   if (with_depth == 0) {
@@ -100,6 +109,7 @@ bool DepthSurfaceClassifier::classify(const cv::Mat& depth, const PinholeIntrins
     return false;
   }
 
+  wall_filter_.apply(votes_, points_, normals_, 1 << gridShift(params_.grid), intrinsics.fy, up);
   // Per cell, the class its points go to (decided once per cell, not per point).
   poolChordVotes(votes_, decided_, cv::Size(params_.window_cells_wide, params_.window_cells_high),
                  params_.min_decided, params_.min_vote, verdict_);
