@@ -9,6 +9,7 @@
 
 #include <tf2_eigen/tf2_eigen.h>
 
+#include "stairnet/geometry/foothold_depth_check.hpp"
 #include "stairnet/stopwatch.hpp"
 #include "stairnet_ros/foothold_markers.hpp"
 #include "stairnet_ros/message_conversions.hpp"
@@ -296,6 +297,11 @@ bool StairGeometryStage::process(const stairnet::Detection& detection,
   }
   fillGeometryFields(estimate_, model);
   stairnet::computeFootholds(estimate_, params_.footholds, footholds_);
+  stairnet::FootholdDepthView foothold_view;
+  foothold_view.depth = depth;
+  foothold_view.intrinsics = depth_intrinsics;
+  foothold_view.frame_from_camera = geometry.target_from_camera;
+  stairnet::checkFootholdsAgainstDepth(estimate_, params_.footholds, foothold_view, footholds_);
   fillFootholdFields(footholds_, model);
   std::string foothold_problem;
   if (stairnet::marginsLeaveNoRegion(footholds_)) {

@@ -66,11 +66,13 @@ void fillFootholdFields(const std::vector<stairnet::Foothold>& footholds, StairM
     step.foothold_status = StairStep::FOOTHOLD_NO_TREAD;
     if (i >= footholds.size()) continue;
     const stairnet::Foothold& foothold = footholds[i];
-    static_assert(
-        static_cast<int>(stairnet::FootholdStatus::kBackEdgeHidden) ==
-                StairStep::FOOTHOLD_BACK_EDGE_HIDDEN &&
-            static_cast<int>(stairnet::FootholdStatus::kUncertain) == StairStep::FOOTHOLD_UNCERTAIN,
-        "FootholdStatus must match StairStep.msg");
+    static_assert(static_cast<int>(stairnet::FootholdStatus::kBackEdgeHidden) ==
+                          StairStep::FOOTHOLD_BACK_EDGE_HIDDEN &&
+                      static_cast<int>(stairnet::FootholdStatus::kUncertain) ==
+                          StairStep::FOOTHOLD_UNCERTAIN &&
+                      static_cast<int>(stairnet::FootholdStatus::kNoDepthSupport) ==
+                          StairStep::FOOTHOLD_NO_DEPTH_SUPPORT,
+                  "FootholdStatus must match StairStep.msg");
     step.foothold_status = static_cast<std::uint8_t>(foothold.status);
     if (foothold.has_tread) toPolygon(foothold.tread_polygon, step.tread_polygon);
     if (!foothold.has_region) continue;

@@ -38,6 +38,7 @@ enum class FootholdStatus : std::uint8_t {
   kBackEdgeHidden = 3,  // the next riser was not seen: the region ends where the view does
   kNoTread = 4,         // the tread's extent is unknown (no run, tread not seen)
   kUncertain = 5,       // an edge is known worse than kMaxEdgeStddev: no usable region
+  kNoDepthSupport = 6,  // the measured depth shows no tread under the region (lies beyond it)
 };
 const char* footholdStatusName(FootholdStatus status);
 

@@ -40,6 +40,8 @@ const char* footholdStatusName(FootholdStatus status) {
       return "back edge hidden";
     case FootholdStatus::kUncertain:
       return "edge too uncertain";
+    case FootholdStatus::kNoDepthSupport:
+      return "no tread in the depth";
     case FootholdStatus::kNoTread:
       break;
   }

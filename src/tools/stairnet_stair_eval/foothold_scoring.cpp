@@ -30,13 +30,19 @@ FootholdScorer::FootholdScorer(FootholdParams params, double min_distance, doubl
       max_distance_(max_distance),
       breakdown_(params.sigma_k) {}
 
-void FootholdScorer::add(const synth::SyntheticFrame& frame, const StairEstimate& estimate,
-                         int scene, std::FILE* csv, const std::string& source) {
+void FootholdScorer::add(const synth::SyntheticFrame& frame, const PinholeIntrinsics& intrinsics,
+                         const StairEstimate& estimate, int scene, std::FILE* csv,
+                         const std::string& source) {
   const double distance = frame.parameters.camera.distance;
   if (!(distance >= min_distance_ && distance < max_distance_)) return;
   ++score_.frames;
   if (!estimate.detected) return;
   computeFootholds(estimate, params_, footholds_);
+  FootholdDepthView view;
+  view.depth = &frame.depth_mm;
+  view.intrinsics = intrinsics;
+  view.frame_from_camera = frame.world_from_camera;
+  checkFootholdsAgainstDepth(estimate, params_, view, footholds_);
   edgeUncertainties(estimate, sigmas_);
   const synth::StairShape& shape = frame.geometry.shape;
   const Eigen::Isometry3d stair_from_world = frame.geometry.world_from_stair.inverse();

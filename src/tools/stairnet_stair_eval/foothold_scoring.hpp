@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "foothold_breakdown.hpp"
+#include "stairnet/geometry/foothold_depth_check.hpp"
 #include "stairnet/geometry/footholds.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
 #include "stairnet/synth/frame_generator.hpp"
@@ -44,9 +45,12 @@ class FootholdScorer {
   explicit FootholdScorer(FootholdParams params = {}, double min_distance = 0.5,
                           double max_distance = 3.0);
 
-  // csv (optional): one row per step (writeFootholdCsvRow), labelled source and scene.
-  void add(const synth::SyntheticFrame& frame, const StairEstimate& estimate, int scene = -1,
-           std::FILE* csv = nullptr, const std::string& source = "");
+  // csv (optional): one row per step (writeFootholdCsvRow), labelled source and scene. The
+  // regions are checked against the frame's depth (checkFootholdsAgainstDepth), as the node
+  // does.
+  void add(const synth::SyntheticFrame& frame, const PinholeIntrinsics& intrinsics,
+           const StairEstimate& estimate, int scene = -1, std::FILE* csv = nullptr,
+           const std::string& source = "");
   const FootholdScore& score() const { return score_; }
   const FootholdBreakdown& breakdown() const { return breakdown_; }
   // "foothold <source>: safe 99.6 %, area 74.2 %"

@@ -441,7 +441,7 @@ int run(const Options& options) {
     eval::FrameResult result = compare(frame, truth, estimate, watch.lap());
     result.seed = seed;
     gt_results.push_back(result);
-    gt_footholds.add(frame, estimate, i, foothold_csv.get(), "masks");
+    gt_footholds.add(frame, intrinsics, estimate, i, foothold_csv.get(), "masks");
     if (options.verbose) {
       std::printf(
           "scene %3d seed %llu %s d %.2f vis %d -> det %d steps %d dir %s rise %.1f run %.1f "
@@ -478,7 +478,7 @@ int run(const Options& options) {
       filtered_precision += frame_precision;
       net.seed = seed;
       net_results.push_back(net);
-      net_footholds.add(frame, estimate, i, foothold_csv.get(), "network");
+      net_footholds.add(frame, intrinsics, estimate, i, foothold_csv.get(), "network");
       if (options.only >= 0) {
         cv::Mat overlay = frame.bgr.clone();
         overlay.setTo(cv::Scalar(0, 0, 255), detection.class_mask == kRiser);

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "stairnet/camera_intrinsics.hpp"
+#include "stairnet/geometry/footholds.hpp"
+#include "stairnet/geometry/stair_estimate.hpp"
+
+namespace stairnet {
+
+// The aligned depth image a stair estimate was made from, and where its camera is.
+struct FootholdDepthView {
+  const cv::Mat* depth = nullptr;  // CV_16UC1 millimetres (0 = none) or CV_32FC1 metres
+  PinholeIntrinsics intrinsics;    // of the depth image
+  // Maps camera (optical frame) points into the estimate's frame.
+  Eigen::Isometry3d frame_from_camera = Eigen::Isometry3d::Identity();
+
+  // A non-empty depth image of a supported type and the intrinsics' size.
+  bool usable() const;
+};
+
+// Checks each foothold region (computeFootholds) against the measured depth, which the masks
+// do not bias. Where a ray meets the tread plane inside the region or in a ring around it as
+// wide as the margin (plus the detection's own slack), the measured depth should lie on that
+// plane. Clearly farther means the ray passes the nosing or an open side (no tread there);
+// nearer inside the side ring means a wall. The region's front and sides are moved in to where
+// the support ends, plus the margin; a region whose own pixels mostly lie beyond its plane is
+// withheld (FootholdStatus::kNoDepthSupport). Missing depth (holes) and nearer surfaces in front
+// of the region (occlusion by the step above, an object) are no evidence either way. Regions
+// shrunk below min_depth are flagged too shallow, those with nothing left empty.
+void checkFootholdsAgainstDepth(const StairEstimate& estimate, const FootholdParams& params,
+                                const FootholdDepthView& view, std::vector<Foothold>& footholds);
+
+}  // namespace stairnet

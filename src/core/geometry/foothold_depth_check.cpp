@@ -1,0 +1,304 @@
+#include "stairnet/geometry/foothold_depth_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stairnet/depth_pixel.hpp"
+#include "stairnet/geometry/depth_tolerance.hpp"
+
+namespace stairnet {
+
+namespace {
+
+// Scan lines (rows across the climb for the front, columns along it for the sides) are this far
+// apart; points on a line this far apart, in stretches of at most kSegmentLength (a nosing
+// misplaced by a yaw error overruns at one end only).
+constexpr double kLineStep = 0.005;
+constexpr double kFrontPointSpacing = 0.01;
+constexpr double kSidePointSpacing = 0.005;
+constexpr double kSegmentLength = 0.3;
+// The interior grid that gives the region's own verdict and the plane's offset in the depth.
+constexpr double kInteriorSpacing = 0.02;
+// A line is judged off the plane when the median of its residuals exceeds
+// kThresholdScale * planeTolerance / sqrt(n) + kThresholdFloor (the median's noise shrinks with
+// the number of points; the floor covers a slightly tilted plane fit).
+constexpr double kThresholdScale = 1.6;
+constexpr double kThresholdFloor = 0.004;
+// How far the fitted tread plane may sit from the true one (metres, along its normal). Along a
+// ray that meets the plane at a grazing angle this becomes a large depth difference.
+constexpr double kPlaneHeightError = 0.005;
+// Past a nosing or a side the residual grows at least 0.8 m per metre (the ray meets the riser
+// or the ground behind the edge), so a line found off by its threshold may lie up to
+// kLagPerResidual * threshold past the edge; the ring reaches kScanSlack beyond the margin to
+// see edges that close to it.
+constexpr double kLagPerResidual = 1.25;
+constexpr double kScanSlack = 0.04;
+// A growing residual passes the threshold by at most a line step's growth (under a centimetre)
+// plus noise; one this far above it has jumped.
+constexpr double kJumpFactor = 2.0;
+constexpr double kJumpMargin = 0.02;
+// Scans start this far inside the region (at most half its extent).
+constexpr double kScanStart = 0.06;
+// A line with fewer valid points than this share tells nothing (holes are unknown).
+constexpr double kMinValidShare = 0.3;
+constexpr int kMinValidPoints = 3;
+// The plane's offset in the depth needs this many of the region's points on it.
+constexpr std::size_t kMinPlanePoints = 10;
+
+double median(std::vector<double>& values) {
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+enum class LineState { kUnknown, kOnPlane, kFarther, kNearer };
+
+struct LineVerdict {
+  LineState state = LineState::kUnknown;
+  double threshold = 0.0;
+  double residual = 0.0;  // the median, metres
+};
+
+// Samples a region's tread plane in the depth image, in region coordinates: u along the climb
+// from the region's front edge, v sideways from its right (nosing_start side) edge.
+class TreadPlaneSampler {
+ public:
+  TreadPlaneSampler(const FootholdDepthView& view, const Plane& tread_plane,
+                    const Foothold& foothold)
+      : depth_(*view.depth),
+        intrinsics_(view.intrinsics),
+        camera_from_frame_(view.frame_from_camera.inverse()),
+        plane_(tread_plane),
+        plane_in_camera_(tread_plane.transformed(camera_from_frame_)),
+        origin_(foothold.region[0]),
+        climb_((foothold.region[1] - foothold.region[0]) / foothold.depth),
+        lateral_((foothold.region[3] - foothold.region[0]) / foothold.width) {}
+
+  // Measured minus plane depth (metres, camera z) of the pixel that sees the plane at (u, v),
+  // and the depth tolerance there: the sensor's (planeTolerance) plus the plane's own error
+  // along that ray; false where unknown (behind the camera, outside the image, no depth).
+  bool residual(double u, double v, double& residual, double& tolerance) const {
+    double plane_z;
+    Eigen::Vector3d point = origin_ + u * climb_ + v * lateral_;
+    point -= plane_.signedDistance(point) * plane_.normal;
+    const Eigen::Vector3d in_camera = camera_from_frame_ * point;
+    if (!(in_camera.z() > 0.05)) return false;
+    const int col = static_cast<int>(
+        std::lround(intrinsics_.fx * in_camera.x() / in_camera.z() + intrinsics_.cx));
+    const int row = static_cast<int>(
+        std::lround(intrinsics_.fy * in_camera.y() / in_camera.z() + intrinsics_.cy));
+    const float measured = depthMetres(depth_, col, row);
+    if (!isValidDepth(measured)) return false;
+    const Eigen::Vector3d ray((col - intrinsics_.cx) / intrinsics_.fx,
+                              (row - intrinsics_.cy) / intrinsics_.fy, 1.0);
+    plane_z = plane_in_camera_.rayParameter(Eigen::Vector3d::Zero(), ray);
+    if (!(plane_z > 0.0)) return false;
+    residual = measured - plane_z;
+    tolerance = planeTolerance(plane_z * plane_z) +
+                kPlaneHeightError / std::abs(plane_in_camera_.normal.dot(ray));
+    return true;
+  }
+
+  // The verdict on `count` points from (u, v) in steps of (du, dv), residuals less `offset`.
+  LineVerdict line(double u, double v, double du, double dv, int count, double offset) {
+    residuals_.clear();
+    double tolerance_sum = 0.0;
+    for (int i = 0; i < count; ++i) {
+      double r, tolerance;
+      if (!residual(u + i * du, v + i * dv, r, tolerance)) continue;
+      residuals_.push_back(r - offset);
+      tolerance_sum += tolerance;
+    }
+    LineVerdict verdict;
+    const int valid = static_cast<int>(residuals_.size());
+    if (valid < kMinValidPoints || valid < kMinValidShare * count) return verdict;
+    verdict.threshold =
+        kThresholdScale * tolerance_sum / valid / std::sqrt(valid) + kThresholdFloor;
+    const double middle = median(residuals_);
+    verdict.residual = middle;
+    verdict.state = middle > verdict.threshold    ? LineState::kFarther
+                    : middle < -verdict.threshold ? LineState::kNearer
+                                                  : LineState::kOnPlane;
+    return verdict;
+  }
+
+ private:
+  const cv::Mat& depth_;
+  const PinholeIntrinsics& intrinsics_;
+  Eigen::Isometry3d camera_from_frame_;
+  Plane plane_, plane_in_camera_;
+  Eigen::Vector3d origin_, climb_, lateral_;
+  std::vector<double> residuals_;
+};
+
+// The lines of one scan: line_at(offset) at `offset` metres inside the region's edge (negative:
+// in the ring outside it), up to `extent` (the region's far side). Returns how far to move the
+// edge in (0: the support reaches past the margin), or -1 where no line of the region is on the
+// tread.
+template <typename LineAt>
+double edgeTrim(LineAt line_at, double start, double extent, double margin, bool nearer_is_edge) {
+  // A wall is nearer than the tread beside it, but so is anything hiding the tread: nearer
+  // counts as an edge only where the scan starts on the tread.
+  LineVerdict verdict = line_at(start);
+  if (nearer_is_edge && verdict.state != LineState::kOnPlane) return 0.0;
+  const auto is_edge = [&](const LineVerdict& line) {
+    return line.state == LineState::kFarther ||
+           (nearer_is_edge && line.state == LineState::kNearer);
+  };
+  // The edge lies between the line judged off and the one before it. Where the residual grows
+  // with the distance past the edge (a riser behind a nosing), the first line off lies up to
+  // the threshold's lag past it; a residual far above the threshold is a jump (a lower tread,
+  // the ground beside the flight, a wall), which the lines cannot lag.
+  const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
+    const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
+    const double lag = kLineStep + (jump ? 0.0 : kLagPerResidual * verdict.threshold);
+    return std::max(0.0, edge_offset + lag + margin);
+  };
+  if (verdict.state == LineState::kNearer) return 0.0;  // hidden this far in: unverified
+  if (verdict.state == LineState::kFarther) {
+    // Already off the tread this far inside: the support begins further in.
+    for (double offset = start + kLineStep; offset < extent; offset += kLineStep) {
+      const LineVerdict inner = line_at(offset);
+      if (inner.state == LineState::kOnPlane) return trim_after(offset - kLineStep, verdict);
+      if (inner.state != LineState::kUnknown) verdict = inner;
+    }
+    return -1.0;
+  }
+  for (double offset = start - kLineStep; offset >= -(margin + kScanSlack); offset -= kLineStep) {
+    verdict = line_at(offset);
+    if (is_edge(verdict)) return trim_after(offset, verdict);
+  }
+  return 0.0;
+}
+
+void rebuildRegion(Foothold& foothold, double front, double right, double left,
+                   const FootholdParams& params) {
+  const Eigen::Vector3d origin = foothold.region[0];
+  const Eigen::Vector3d climb = (foothold.region[1] - origin) / foothold.depth;
+  const Eigen::Vector3d lateral = (foothold.region[3] - origin) / foothold.width;
+  const double depth = foothold.depth - front;
+  const double width = foothold.width - right - left;
+  if (!(depth > 0.0) || !(width > 0.0)) {
+    foothold.has_region = false;
+    foothold.status = FootholdStatus::kEmpty;
+    foothold.depth = foothold.width = 0.0;
+    foothold.centre_start = foothold.centre_end = Eigen::Vector3d::Constant(kNotEstimated);
+    return;
+  }
+  const auto corner = [&](double u, double v) {
+    return Eigen::Vector3d(origin + (front + u) * climb + (right + v) * lateral);
+  };
+  foothold.region = {corner(0.0, 0.0), corner(depth, 0.0), corner(depth, width),
+                     corner(0.0, width)};
+  foothold.centre_start = corner(0.5 * depth, 0.0);
+  foothold.centre_end = corner(0.5 * depth, width);
+  foothold.depth = depth;
+  foothold.width = width;
+  if (depth < params.min_depth) foothold.status = FootholdStatus::kTooShallow;
+}
+
+void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
+                   const FootholdParams& params, const FootholdDepthView& view,
+                   Foothold& foothold) {
+  Plane plane;
+  if (step.has_tread) {
+    plane = step.tread_plane;
+  } else {
+    plane.normal = estimate.up();
+    plane.offset = -plane.normal.dot(foothold.region[0]);
+  }
+  TreadPlaneSampler sampler(view, plane, foothold);
+
+  // The region's own pixels: their offset from the plane (the fit's bias), and whether most of
+  // them see past it (the region is not over this tread at all).
+  std::vector<double> on_plane;
+  int farther = 0, valid = 0;
+  for (double u = 0.5 * kInteriorSpacing; u < foothold.depth; u += kInteriorSpacing) {
+    for (double v = 0.5 * kInteriorSpacing; v < foothold.width; v += kInteriorSpacing) {
+      double r, tolerance;
+      if (!sampler.residual(u, v, r, tolerance)) continue;
+      ++valid;
+      if (r > tolerance) ++farther;
+      if (std::abs(r) <= tolerance) on_plane.push_back(r);
+    }
+  }
+  if (valid > 0 && farther > static_cast<int>(on_plane.size()) && 2 * farther >= valid) {
+    foothold.status = FootholdStatus::kNoDepthSupport;
+    return;
+  }
+  // A tread seen at a grazing angle reads no depth, one above the camera only nearer surfaces:
+  // no offset to take out, and the scans' starting lines tell whether they can judge.
+  const bool seen =
+      on_plane.size() >= kMinPlanePoints && 2 * on_plane.size() >= static_cast<std::size_t>(valid);
+  const double offset = seen ? median(on_plane) : 0.0;
+
+  // The band of the region the depth sees on its plane, from lines across its middle half: a
+  // descending flight hides each tread's part behind the step above, where everything is nearer.
+  const double depth = foothold.depth, width = foothold.width;
+  const int middle_points = std::max(2, static_cast<int>(0.5 * width / kFrontPointSpacing) + 1);
+  const double middle_spacing = 0.5 * width / (middle_points - 1);
+  double band_start = depth, band_end = -1.0;
+  for (double u = 0.5 * kLineStep; u < depth; u += kLineStep) {
+    const LineVerdict verdict =
+        sampler.line(u, 0.25 * width, 0.0, middle_spacing, middle_points, offset);
+    if (verdict.state != LineState::kOnPlane) continue;
+    band_start = std::min(band_start, u);
+    band_end = std::max(band_end, u);
+  }
+  const bool band = band_end >= band_start;
+
+  // The front, in stretches along the nosing; the trim is the worst stretch's.
+  const int segments = std::max(1, static_cast<int>(std::lround(width / kSegmentLength)));
+  const double segment = width / segments;
+  const int front_points = std::max(2, static_cast<int>(segment / kFrontPointSpacing) + 1);
+  const double front_spacing = segment / (front_points - 1);
+  const double front_start = band ? band_start : std::min(kScanStart, 0.5 * depth);
+  double front = 0.0;
+  for (int s = 0; s < segments; ++s) {
+    const double v0 = s * segment;
+    const double trim = edgeTrim(
+        [&](double u) { return sampler.line(u, v0, 0.0, front_spacing, front_points, offset); },
+        front_start, depth, params.front_margin, false);
+    front = trim < 0.0 ? depth : std::max(front, trim);
+  }
+
+  // The sides, along the seen band: an open side sees the ground beyond, a wall is nearer.
+  double right = 0.0, left = 0.0;
+  if (band) {
+    const double band_depth = band_end - band_start;
+    const int side_points = std::max(2, static_cast<int>(band_depth / kSidePointSpacing) + 1);
+    const double side_spacing = band_depth / (side_points - 1);
+    const double side_start = std::min(kScanStart, 0.5 * width);
+    const auto side_trim = [&](bool right_side) {
+      const double trim = edgeTrim(
+          [&](double inside) {
+            const double v = right_side ? inside : width - inside;
+            return sampler.line(band_start, v, side_spacing, 0.0, side_points, offset);
+          },
+          side_start, width, params.side_margin, true);
+      return trim < 0.0 ? width : trim;
+    };
+    right = side_trim(true);
+    left = side_trim(false);
+  }
+  if (front > 0.0 || right > 0.0 || left > 0.0) rebuildRegion(foothold, front, right, left, params);
+}
+
+}  // namespace
+
+bool FootholdDepthView::usable() const {
+  return depth && !depth->empty() && (depth->type() == CV_16UC1 || depth->type() == CV_32FC1) &&
+         intrinsics.valid() && depth->size() == intrinsics.size();
+}
+
+void checkFootholdsAgainstDepth(const StairEstimate& estimate, const FootholdParams& params,
+                                const FootholdDepthView& view, std::vector<Foothold>& footholds) {
+  if (!view.usable()) return;
+  const std::size_t count = std::min(footholds.size(), estimate.steps.size());
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!footholds[i].has_region) continue;
+    checkFoothold(estimate, estimate.steps[i], params, view, footholds[i]);
+  }
+}
+
+}  // namespace stairnet
