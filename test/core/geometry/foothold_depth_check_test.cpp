@@ -1,0 +1,273 @@
+#include "stairnet/geometry/foothold_depth_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace stairnet {
+namespace {
+
+// A hand-made scene in a frame with x ahead, y left, z up: the floor (z = 0), step 1's riser at
+// x = 1.5 up to its tread at z = 0.17, the next riser at x = 1.78 up to a tread at z = 0.34;
+// the flight spans |y| <= 0.5 with open sides (the floor beside it), optionally a wall at
+// y = 0.5 and a thin plate standing in front of the tread. The camera is 1 m above the floor
+// at the origin, looking ahead 30 degrees down, 400 px focal length, 320 x 240 pixels.
+constexpr double kNosingX = 1.5, kBackX = 1.78, kRise = 0.17, kHalfWidth = 0.5;
+
+struct Scene {
+  bool wall = false;
+  bool plate = false;  // x = 1.3, |y| <= 0.1, z up to 0.6: hides part of tread 1
+};
+
+struct Box {
+  Eigen::Vector3d min, max;
+};
+
+// The ray parameter where origin + t dir enters the axis-aligned box; infinity when it misses.
+double hit(const Box& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
+  double near = 0.0, far = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(dir[a]) < 1e-12) {
+      if (origin[a] < box.min[a] || origin[a] > box.max[a]) return far;
+      continue;
+    }
+    double t0 = (box.min[a] - origin[a]) / dir[a], t1 = (box.max[a] - origin[a]) / dir[a];
+    if (t0 > t1) std::swap(t0, t1);
+    near = std::max(near, t0);
+    far = std::min(far, t1);
+  }
+  return near <= far ? near : std::numeric_limits<double>::infinity();
+}
+
+struct Camera {
+  PinholeIntrinsics intrinsics;
+  Eigen::Isometry3d frame_from_camera = Eigen::Isometry3d::Identity();
+};
+
+Camera camera() {
+  Camera c;
+  c.intrinsics.fx = c.intrinsics.fy = 400.0;
+  c.intrinsics.cx = 160.0;
+  c.intrinsics.cy = 120.0;
+  c.intrinsics.width = 320;
+  c.intrinsics.height = 240;
+  const double pitch = 30.0 * M_PI / 180.0;
+  const Eigen::Vector3d forward(std::cos(pitch), 0.0, -std::sin(pitch));
+  const Eigen::Vector3d right(0.0, -1.0, 0.0);
+  Eigen::Matrix3d rotation;
+  rotation << right, forward.cross(right), forward;
+  c.frame_from_camera.linear() = rotation;
+  c.frame_from_camera.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
+  return c;
+}
+
+// CV_32FC1 metres, exact (no noise), 0 where a ray meets nothing.
+cv::Mat render(const Scene& scene, const Camera& c) {
+  std::vector<Box> boxes = {
+      {{-10.0, -10.0, -1.0}, {10.0, 10.0, 0.0}},                      // floor
+      {{kNosingX, -kHalfWidth, 0.0}, {kBackX, kHalfWidth, kRise}},    // step 1
+      {{kBackX, -kHalfWidth, 0.0}, {10.0, kHalfWidth, 2.0 * kRise}},  // step 2 and beyond
+  };
+  if (scene.wall) boxes.push_back({{0.5, kHalfWidth, 0.0}, {10.0, kHalfWidth + 0.1, 2.0}});
+  if (scene.plate) boxes.push_back({{1.3, -0.1, 0.0}, {1.31, 0.1, 0.6}});
+  cv::Mat depth(c.intrinsics.height, c.intrinsics.width, CV_32FC1, cv::Scalar(0.0f));
+  const Eigen::Vector3d origin = c.frame_from_camera.translation();
+  for (int row = 0; row < depth.rows; ++row) {
+    for (int col = 0; col < depth.cols; ++col) {
+      const Eigen::Vector3d ray_camera((col - c.intrinsics.cx) / c.intrinsics.fx,
+                                       (row - c.intrinsics.cy) / c.intrinsics.fy, 1.0);
+      const Eigen::Vector3d dir = c.frame_from_camera.linear() * ray_camera;
+      double t = std::numeric_limits<double>::infinity();
+      for (const Box& box : boxes) t = std::min(t, hit(box, origin, dir));
+      // ray_camera has z = 1: the parameter is the camera depth.
+      if (std::isfinite(t)) depth.at<float>(row, col) = static_cast<float>(t);
+    }
+  }
+  return depth;
+}
+
+// Step 1 as an estimate in the scene's frame, its nosing at nosing_x and its right side at
+// right_y (the true ones: 1.5 and -0.5); its back edge is the true one. Every edge has a
+// sigma of 5 mm, so that a region from true edges lies 1 cm inside each margin (a sample's
+// pixel can be half a pixel, about 3 mm here, off its point).
+constexpr double kSigma = 0.005;
+StairEstimate stepEstimate(double nosing_x = kNosingX, double right_y = -kHalfWidth,
+                           double height = kRise) {
+  StairEstimate estimate;
+  estimate.detected = true;
+  estimate.step_count = 1;
+  StairStepEstimate step;
+  step.nosing_start = Eigen::Vector3d(nosing_x, right_y, height);
+  step.nosing_end = Eigen::Vector3d(nosing_x, kHalfWidth, height);
+  step.run = kBackX - nosing_x;
+  step.nosing_stddev = step.back_stddev = step.start_side_stddev = step.end_side_stddev = kSigma;
+  step.has_tread = true;
+  step.tread_plane.normal = Eigen::Vector3d::UnitZ();
+  step.tread_plane.offset = -height;
+  estimate.steps.push_back(step);
+  return estimate;
+}
+
+struct Checked {
+  Foothold before, after;
+};
+
+Checked check(const StairEstimate& estimate, const cv::Mat& depth, const Camera& c) {
+  std::vector<Foothold> footholds;
+  computeFootholds(estimate, FootholdParams(), footholds);
+  Checked result;
+  result.before = footholds.at(0);
+  FootholdDepthView view;
+  view.depth = &depth;
+  view.intrinsics = c.intrinsics;
+  view.frame_from_camera = c.frame_from_camera;
+  checkFootholdsAgainstDepth(estimate, FootholdParams(), view, footholds);
+  result.after = footholds.at(0);
+  return result;
+}
+
+// Region corners: [0] front right, [1] back right, [2] back left, [3] front left.
+double frontX(const Foothold& f) { return f.region[0].x(); }
+double rightY(const Foothold& f) { return f.region[0].y(); }
+double leftY(const Foothold& f) { return f.region[3].y(); }
+
+void expectSameRegion(const Foothold& a, const Foothold& b) {
+  EXPECT_EQ(a.status, b.status);
+  ASSERT_EQ(a.has_region, b.has_region);
+  for (int i = 0; i < 4; ++i) EXPECT_LT((a.region[i] - b.region[i]).norm(), 1e-9) << i;
+}
+
+const FootholdParams kDefaults;
+// A trimmed edge lands at most a scan step plus the threshold's lag (under 3 cm here) inside
+// the margin from the true edge.
+constexpr double kMaxLag = 0.03;
+
+TEST(FootholdDepthCheck, LeavesARegionOnTheTrueTreadAlone) {
+  const Camera c = camera();
+  const Checked r = check(stepEstimate(), render(Scene(), c), c);
+  ASSERT_TRUE(r.before.usable());
+  expectSameRegion(r.before, r.after);
+}
+
+TEST(FootholdDepthCheck, TrimsARegionThatOverrunsTheNosing) {
+  const Camera c = camera();
+  // The nosing placed 6 cm in front of the true one: the region starts 1 cm before the nosing.
+  const Checked r = check(stepEstimate(kNosingX - 0.06), render(Scene(), c), c);
+  EXPECT_NEAR(frontX(r.before), kNosingX - 0.01, 1e-9);
+  ASSERT_TRUE(r.after.has_region);
+  EXPECT_EQ(r.after.status, FootholdStatus::kOk);
+  // Back to the margin behind the true nosing, within the scan's step and lag.
+  const double safe_front = kNosingX + kDefaults.front_margin;
+  EXPECT_GE(frontX(r.after), safe_front);
+  EXPECT_LE(frontX(r.after), safe_front + kMaxLag);
+  EXPECT_NEAR(r.after.depth, r.before.region[1].x() - frontX(r.after), 1e-9);
+  // The sides were right: untouched.
+  EXPECT_NEAR(rightY(r.after), rightY(r.before), 1e-9);
+  EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
+}
+
+TEST(FootholdDepthCheck, TrimsASideSpillOverAnOpenSide) {
+  const Camera c = camera();
+  // The right side 6 cm beyond the true one, over the floor beside the flight.
+  const Checked r = check(stepEstimate(kNosingX, -kHalfWidth - 0.06), render(Scene(), c), c);
+  EXPECT_NEAR(rightY(r.before), -kHalfWidth + 0.0, 1e-9);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_right = -kHalfWidth + kDefaults.side_margin;
+  EXPECT_GE(rightY(r.after), safe_right);
+  EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
+  EXPECT_NEAR(frontX(r.after), frontX(r.before), 1e-9);
+  EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
+}
+
+TEST(FootholdDepthCheck, TrimsASideSpillIntoAWall) {
+  const Camera c = camera();
+  Scene scene;
+  scene.wall = true;
+  // The left side 6 cm into the wall at y = 0.5.
+  StairEstimate estimate = stepEstimate();
+  estimate.steps[0].nosing_end.y() = kHalfWidth + 0.06;
+  const Checked r = check(estimate, render(scene, c), c);
+  EXPECT_NEAR(leftY(r.before), kHalfWidth + 0.0, 1e-9);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_left = kHalfWidth - kDefaults.side_margin;
+  EXPECT_LE(leftY(r.after), safe_left);
+  EXPECT_GE(leftY(r.after), safe_left - kMaxLag);
+  EXPECT_NEAR(rightY(r.after), rightY(r.before), 1e-9);
+}
+
+TEST(FootholdDepthCheck, OcclusionIsNoEvidence) {
+  const Camera c = camera();
+  Scene scene;
+  scene.plate = true;
+  const cv::Mat depth = render(scene, c);
+  // The plate hides part of the region (its pixels read nearer than the tread).
+  const Checked r = check(stepEstimate(), depth, c);
+  expectSameRegion(r.before, r.after);
+}
+
+TEST(FootholdDepthCheck, HolesAreNoEvidence) {
+  const Camera c = camera();
+  cv::Mat depth = render(Scene(), c);
+  // No depth over the image's middle rows (the tread, the ring in front of it and some floor).
+  depth.rowRange(60, 200).setTo(0.0f);
+  const Checked r = check(stepEstimate(), depth, c);
+  expectSameRegion(r.before, r.after);
+  // Holes over an overrun nosing hide it: nothing to trim, nothing refuted.
+  const Checked overrun = check(stepEstimate(kNosingX - 0.06), depth, c);
+  expectSameRegion(overrun.before, overrun.after);
+}
+
+TEST(FootholdDepthCheck, WithholdsARegionThatTheDepthSeesPast) {
+  const Camera c = camera();
+  // A step put 40 cm in front of the stair, at tread height: its region floats over the floor.
+  StairEstimate estimate = stepEstimate(kNosingX - 0.4);
+  estimate.steps[0].run = 0.28;
+  const Checked r = check(estimate, render(Scene(), c), c);
+  ASSERT_TRUE(r.before.usable());
+  EXPECT_EQ(r.after.status, FootholdStatus::kNoDepthSupport);
+  EXPECT_FALSE(r.after.usable());
+  EXPECT_STREQ(footholdStatusName(r.after.status), "no tread in the depth");
+}
+
+TEST(FootholdDepthCheck, AnOverrunTooLargeForTheTreadLeavesItTooShallow) {
+  const Camera c = camera();
+  // Nosing 15 cm early, run to the true back: trimmed to the margin behind the true nosing,
+  // the region is at most 0.28 - 0.04 - (0.03 + 2 sigma) = 0.20 deep; min_depth 0.21 flags it.
+  FootholdParams params;
+  params.min_depth = 0.21;
+  const StairEstimate estimate = stepEstimate(kNosingX - 0.15);
+  std::vector<Foothold> footholds;
+  computeFootholds(estimate, params, footholds);
+  ASSERT_TRUE(footholds[0].usable());
+  const cv::Mat depth = render(Scene(), c);
+  FootholdDepthView view;
+  view.depth = &depth;
+  view.intrinsics = c.intrinsics;
+  view.frame_from_camera = c.frame_from_camera;
+  checkFootholdsAgainstDepth(estimate, params, view, footholds);
+  EXPECT_EQ(footholds[0].status, FootholdStatus::kTooShallow);
+  EXPECT_GE(frontX(footholds[0]), kNosingX + params.front_margin);
+}
+
+TEST(FootholdDepthCheck, WithoutUsableDepthNothingChanges) {
+  const Camera c = camera();
+  std::vector<Foothold> footholds;
+  const StairEstimate estimate = stepEstimate(kNosingX - 0.06);
+  computeFootholds(estimate, FootholdParams(), footholds);
+  const Foothold before = footholds[0];
+  FootholdDepthView view;  // no image
+  view.intrinsics = c.intrinsics;
+  checkFootholdsAgainstDepth(estimate, FootholdParams(), view, footholds);
+  expectSameRegion(before, footholds[0]);
+  const cv::Mat wrong_size(10, 10, CV_32FC1, cv::Scalar(1.0f));
+  view.depth = &wrong_size;
+  EXPECT_FALSE(view.usable());
+  checkFootholdsAgainstDepth(estimate, FootholdParams(), view, footholds);
+  expectSameRegion(before, footholds[0]);
+}
+
+}  // namespace
+}  // namespace stairnet
