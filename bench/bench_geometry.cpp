@@ -1,12 +1,16 @@
 // The 3D stair model on realistic clouds: a generated 640x480 D435i-like frame (ground-truth
 // masks, noisy depth), clouds built once, then only the geometry stage is timed.
 
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
 
 #include "stairnet/class_mask.hpp"
 #include "stairnet/geometry/depth_surface_classifier.hpp"
+#include "stairnet/geometry/foothold_depth_check.hpp"
+#include "stairnet/geometry/footholds.hpp"
 #include "stairnet/geometry/stair_model.hpp"
 #include "stairnet/geometry/stair_model_fusion.hpp"
 #include "stairnet/geometry/stair_surface_filter.hpp"
@@ -111,6 +115,37 @@ void BM_StairModel640x480SwappedClasses(benchmark::State& state) {
   runStairModel(state, false, true, true);
 }
 BENCHMARK(BM_StairModel640x480SwappedClasses)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Footholds from the frame's estimate (arg 0 the ascending view, 1 the descending one): the
+// margins alone (computeFootholds), then also checked against the depth image
+// (checkFootholdsAgainstDepth), the node's per-frame cost after the stair model.
+void runFootholds(benchmark::State& state, bool depth_check) {
+  const GeometryFixture fixture(1, state.range(0) == 1);
+  StairModelEstimator estimator;
+  StairEstimate estimate;
+  estimator.estimate(fixture.observation, estimate);
+  FootholdDepthView view;
+  view.depth = &fixture.frame.depth_mm;
+  view.intrinsics = fixture.observation.intrinsics;
+  view.frame_from_camera = fixture.frame.world_from_camera;
+  const FootholdParams params;
+  std::vector<Foothold> footholds;
+  for (auto _ : state) {
+    computeFootholds(estimate, params, footholds);
+    if (depth_check) checkFootholdsAgainstDepth(estimate, params, view, footholds);
+    benchmark::DoNotOptimize(footholds.data());
+  }
+  int usable = 0;
+  for (const Foothold& foothold : footholds) usable += foothold.usable();
+  state.counters["steps"] = static_cast<double>(footholds.size());
+  state.counters["usable"] = usable;
+}
+
+void BM_Footholds640x480(benchmark::State& state) { runFootholds(state, false); }
+BENCHMARK(BM_Footholds640x480)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_Footholds640x480DepthCheck(benchmark::State& state) { runFootholds(state, true); }
+BENCHMARK(BM_Footholds640x480DepthCheck)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The depth surface classifier over a whole 640x480 depth image (no masks needed): arg 0 the
 // ascending view, 1 the descending one.

@@ -14,6 +14,8 @@ namespace {
 // apart; points on a line this far apart, in stretches of at most kSegmentLength (a nosing
 // misplaced by a yaw error overruns at one end only).
 constexpr double kLineStep = 0.005;
+// Lines across the region's middle, for the band the depth sees, this far apart.
+constexpr double kBandStep = 0.01;
 constexpr double kFrontPointSpacing = 0.01;
 constexpr double kSidePointSpacing = 0.005;
 constexpr double kSegmentLength = 0.3;
@@ -238,7 +240,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   const int middle_points = std::max(2, static_cast<int>(0.5 * width / kFrontPointSpacing) + 1);
   const double middle_spacing = 0.5 * width / (middle_points - 1);
   double band_start = depth, band_end = -1.0;
-  for (double u = 0.5 * kLineStep; u < depth; u += kLineStep) {
+  for (double u = kBandStep / 2; u < depth; u += kBandStep) {
     const LineVerdict verdict =
         sampler.line(u, 0.25 * width, 0.0, middle_spacing, middle_points, offset);
     if (verdict.state != LineState::kOnPlane) continue;
