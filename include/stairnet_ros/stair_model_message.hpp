@@ -4,27 +4,17 @@
 
 #include <vector>
 
-#include "stairnet/depth_lookup.hpp"
 #include "stairnet/geometry/footholds.hpp"
-#include "stairnet/pipeline.hpp"
+#include "stairnet/geometry/stair_estimate.hpp"
+#include "stairnet/stair_perception.hpp"
 #include "stairnet_ros/StairModel.h"
 
 namespace stairnet_ros {
 
-struct StairModelParams {
-  // A frame counts as "detected" with a line, or when at least this fraction of its pixels is
-  // riser or tread.
-  double min_surface_fraction = 0.02;
-  // Line endpoints in 3D: median depth over this fraction of the line next to each end, within
-  // this many depth pixels of it.
-  double endpoint_fraction = 0.15;
-  int endpoint_window_radius = 2;
-};
-
 struct StairModelTimings {
   double inference_ms = 0.0;
   // Everything else the node did for this frame: preprocessing, decoding, linking, mask,
-  // clouds and building the messages.
+  // clouds, the 3D stair model and building the messages.
   double postprocess_ms = 0.0;
   // Input stamp to publication, in ROS time.
   double latency_ms = 0.0;
@@ -32,21 +22,27 @@ struct StairModelTimings {
   double overhead_cpu_ms = 0.0;
 };
 
-// The per-frame StairModel from a Detection: lines with image endpoints and, when `depth` is
-// given (non-empty), 3D endpoints in the depth camera's optical frame (NaN where no valid depth
-// is near an end), point counts, detected/confidence and timings. Geometry fields (steps, rise,
-// run, width, pose, direction) are "not estimated": NaN, 0, empty; the 3D stair model fills
-// them from its own estimate on top of this.
-void fillStairModel(const stairnet::Detection& detection, const stairnet::DepthLookup& depth,
-                    const std_msgs::Header& header, const StairModelTimings& timings,
-                    const StairModelParams& params, StairModel& model);
+// The per-frame ~stair_model of a frame, from scratch: `header` (the frame of the stair and of
+// the lines' 3D endpoints, FramePose::target_from_camera's target), the lines with image and
+// 3D endpoints (NaN where no valid depth is near an end), detected / confidence, the point
+// counts of the published clouds, timings and, when the 3D stair model ran, its geometry and
+// footholds. Without it the geometry is "not estimated": NaN, 0, empty.
+void fillStairModel(const stairnet::FrameResult& result, const std_msgs::Header& header,
+                    const StairModelTimings& timings, StairModel& model);
+
+// The ~tracked_stair_model of a frame whose tracker ran (result.tracking kTracked), from
+// scratch, in the fixed frame of `header`: the tracked stair and its footholds, or NaN geometry
+// and an identity pose while nothing is tracked. A track merges detections of either source:
+// its source is SOURCE_NONE.
+void fillTrackedStairModel(const stairnet::FrameResult& result, const std_msgs::Header& header,
+                           const StairModelTimings& timings, StairModel& model);
+
+// StairEstimate -> StairModel geometry fields (step_count, means, pose, steps, direction, ...).
+void fillGeometryFields(const stairnet::StairEstimate& estimate, StairModel& model);
 
 // The footholds of the estimate that filled model.steps (computeFootholds, same step order)
 // into the steps' tread_polygon / foothold* fields; steps without one get an empty polygon and
 // FOOTHOLD_NO_TREAD.
 void fillFootholdFields(const std::vector<stairnet::Foothold>& footholds, StairModel& model);
-
-// Fraction of the class mask's pixels that are riser or tread (0 for an empty mask).
-double surfaceFraction(const cv::Mat& class_mask);
 
 }  // namespace stairnet_ros

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -28,25 +29,26 @@
 #include <boost/thread/recursive_mutex.hpp>
 
 #include "stairnet/debug_overlay.hpp"
-#include "stairnet/depth_lookup.hpp"
 #include "stairnet/latest_frame_slot.hpp"
 #include "stairnet/node_statistics.hpp"
-#include "stairnet/pipeline.hpp"
+#include "stairnet/stair_perception.hpp"
 #include "stairnet_ros/StairNetConfig.h"
+#include "stairnet_ros/StairModel.h"
+#include "stairnet_ros/frame_pose_source.hpp"
 #include "stairnet_ros/image_input.hpp"
 #include "stairnet_ros/line_markers.hpp"
-#include "stairnet_ros/stair_geometry_stage.hpp"
-#include "stairnet_ros/stair_model_message.hpp"
+#include "stairnet_ros/stair_model_status.hpp"
 
 namespace stairnet_ros {
 
-// ROS adapter around stairnet::Pipeline (all algorithms live in stairnet_core). Subscribes to
-// rgb/image + depth/image + depth/camera_info (or rgb/image + rgb/camera_info with
+// ROS adapter around stairnet::StairPerception (all algorithms live in stairnet_core).
+// Subscribes to rgb/image + depth/image + depth/camera_info (or rgb/image + rgb/camera_info with
 // ~enable_depth: false) only while an output has subscribers, hands the newest frame to an
-// inference thread of its own and publishes ~stair_model, ~tracked_stair_model, ~markers,
-// ~riser_points, ~tread_points, ~debug_image and ~depth_estimate with the input image's stamp.
-// With depth, the 3D stair model (StairGeometryStage) completes ~stair_model and ~markers.
-// The README lists every topic and parameter.
+// inference thread of its own, which converts it, runs StairPerception::process with the pose
+// from tf or the IMU (FramePoseSource), and publishes ~stair_model, ~tracked_stair_model,
+// ~markers, ~footholds, ~riser_points, ~tread_points, ~debug_image and ~depth_estimate, each
+// message built once from the FrameResult, with the input image's stamp. The README lists every
+// topic and parameter.
 class StairNetNodelet : public nodelet::Nodelet {
  public:
   StairNetNodelet() = default;
@@ -71,7 +73,6 @@ class StairNetNodelet : public nodelet::Nodelet {
     int queue_size = 5;
     std::string image_transport = "raw";
     std::string depth_image_transport = "raw";
-    StairModelParams stair_model;
     LineMarkerParams markers;
   };
 
@@ -114,6 +115,13 @@ class StairNetNodelet : public nodelet::Nodelet {
   void workerLoop();
   void loadModel();
   void processFrame(const InputFrame& frame);
+  // The messages of one processed frame (null: not subscribed, or not made in this mode).
+  struct FrameMessages;
+  void buildMarkers(const std_msgs::Header& camera_header, const FrameGeometry& geometry,
+                    const stairnet::FrameResult& result, FrameMessages& messages);
+  void buildImages(const InputFrame& frame, const stairnet::FrameResult& result,
+                   FrameMessages& messages);
+  void publish(const FrameMessages& messages);
   void applyPendingParams();
   void reconfigureFootholds(StairNetConfig& config);
 
@@ -125,7 +133,16 @@ class StairNetNodelet : public nodelet::Nodelet {
   // Runs `body`, turning any exception into a logged processing problem: nothing thrown by a
   // callback may reach (and kill) the nodelet manager.
   template <typename Body>
-  void guarded(const char* where, Body&& body);
+  void guarded(const char* where, Body&& body) {
+    try {
+      body();
+    } catch (const std::exception& error) {
+      processingProblem(std::string(where) + ": " + error.what());
+    } catch (...) {
+      processingProblem(std::string(where) + ": unknown exception");
+    }
+  }
+  void processingProblem(const std::string& text);
 
   StartupParams params_;
   std::string color_topic_, depth_topic_, info_topic_;
@@ -162,17 +179,21 @@ class StairNetNodelet : public nodelet::Nodelet {
   // Inference thread and what it owns.
   stairnet::LatestFrameSlot<InputFrame> slot_;
   std::thread worker_;
-  std::unique_ptr<stairnet::Pipeline> pipeline_;
-  stairnet::Detection detection_;
-  stairnet::DepthLookup depth_lookup_;
+  // The whole per-frame chain; its parameters as read at start-up until the model loads.
+  stairnet::StairPerceptionParams perception_params_;
+  std::unique_ptr<stairnet::StairPerception> perception_;
   stairnet::DebugOverlay overlay_;
   // The last published clouds, filled again once nobody holds them (reusableMessage).
   boost::shared_ptr<sensor_msgs::PointCloud2> riser_message_, tread_message_;
-  // The 3D stair model (null with ~stair_geometry: false). tf is listened to from start-up:
-  // bags publish /tf_static once, at their start.
+  // The 3D stair model's pose source and diagnostics (null with ~enable_stair_model: false or
+  // without depth). tf is listened to from start-up: bags publish /tf_static once, at their
+  // start.
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  std::unique_ptr<StairGeometryStage> geometry_;
+  std::unique_ptr<FramePoseSource> poses_;
+  std::unique_ptr<StairModelStatus> stair_status_;
+  // The fixed frame's header of the last tracked frame: its foothold markers are deleted there.
+  std_msgs::Header tracked_foothold_header_;
   bool depth_estimate_enabled_ = false;
 
   // Model state, for connectCb and diagnostics.

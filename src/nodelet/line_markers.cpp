@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stairnet_ros/message_conversions.hpp"
+
 namespace stairnet_ros {
 namespace {
 
@@ -15,14 +17,6 @@ std_msgs::ColorRGBA colorOf(stairnet::LineType type) {
     color.r = 1.0f;
   }
   return color;
-}
-
-geometry_msgs::Point toPoint(const cv::Point3f& p) {
-  geometry_msgs::Point point;
-  point.x = p.x;
-  point.y = p.y;
-  point.z = p.z;
-  return point;
 }
 
 }  // namespace

@@ -51,6 +51,10 @@ class StairSurfaceFilter {
   // clouds as they are only when less than min_kept_fraction of the points is kept.
   bool apply(const StairEstimate& estimate, const Eigen::Isometry3d& estimate_from_camera,
              SurfaceClouds& clouds);
+  // The same into `kept` (cleared first), leaving `clouds` as they are; `kept` holds no
+  // meaningful points when this returns false.
+  bool apply(const StairEstimate& estimate, const Eigen::Isometry3d& estimate_from_camera,
+             const SurfaceClouds& clouds, SurfaceClouds& kept);
 
  private:
   // The steps' surfaces in the stair frame (x climbing, z up); float like the clouds.

@@ -23,11 +23,25 @@ StairSurfaceFilter::StairSurfaceFilter(StairSurfaceFilterParams params) : params
 bool StairSurfaceFilter::apply(const StairEstimate& estimate,
                                const Eigen::Isometry3d& estimate_from_camera,
                                SurfaceClouds& clouds) {
+  if (!apply(estimate, estimate_from_camera, clouds, filtered_)) return false;
+  // Swapped member by member (a PointCloud swaps its buffers; std::swap of the whole would
+  // copy them): the old buffers become next frame's scratch.
+  clouds.riser.swap(filtered_.riser);
+  clouds.tread.swap(filtered_.tread);
+  clouds.riser_pixels.swap(filtered_.riser_pixels);
+  clouds.tread_pixels.swap(filtered_.tread_pixels);
+  return true;
+}
+
+bool StairSurfaceFilter::apply(const StairEstimate& estimate,
+                               const Eigen::Isometry3d& estimate_from_camera,
+                               const SurfaceClouds& clouds, SurfaceClouds& kept) {
+  kept.clear();
+  kept.colored_by_class = clouds.colored_by_class;
   if (!estimate.detected || estimate.steps.empty()) {
     // No stair: no point lies on one.
-    clouds.clear();
-    finishCloud(clouds.riser);
-    finishCloud(clouds.tread);
+    finishCloud(kept.riser);
+    finishCloud(kept.tread);
     return true;
   }
   const Eigen::Isometry3d stair_from_estimate = estimate.stair_pose.inverse();
@@ -94,32 +108,24 @@ bool StairSurfaceFilter::apply(const StairEstimate& estimate,
 
   const Eigen::Matrix<float, 3, 4> stair_from_camera =
       (stair_from_estimate * estimate_from_camera).matrix().topRows<3>().cast<float>();
-  filtered_.clear();
-  filtered_.colored_by_class = clouds.colored_by_class;
   for (const SurfaceClass from : {kRiser, kTread}) {
     const SurfaceCloud& cloud = from == kRiser ? clouds.riser : clouds.tread;
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {
       const SurfacePoint& point = cloud.points[i];
       const int to = classify(point.getVector3fMap(), from, stair_from_camera);
-      if (to >= 0) keep(clouds, from, i, to, filtered_);
+      if (to >= 0) keep(clouds, from, i, to, kept);
     }
   }
   // Optionally, a stair on which most points do not lie counts as a wrong fit and the masks
   // stand.
   const std::size_t points_in = clouds.riser.size() + clouds.tread.size();
-  const std::size_t points_kept = filtered_.riser.size() + filtered_.tread.size();
+  const std::size_t points_kept = kept.riser.size() + kept.tread.size();
   if (static_cast<double>(points_kept) <
       params_.min_kept_fraction * static_cast<double>(points_in)) {
     return false;
   }
-  finishCloud(filtered_.riser);
-  finishCloud(filtered_.tread);
-  // Swapped member by member (a PointCloud swaps its buffers; std::swap of the whole would
-  // copy them): the old buffers become next frame's scratch.
-  clouds.riser.swap(filtered_.riser);
-  clouds.tread.swap(filtered_.tread);
-  clouds.riser_pixels.swap(filtered_.riser_pixels);
-  clouds.tread_pixels.swap(filtered_.tread_pixels);
+  finishCloud(kept.riser);
+  finishCloud(kept.tread);
   return true;
 }
 

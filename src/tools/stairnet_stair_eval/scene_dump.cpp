@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "stairnet/class_mask.hpp"
 
@@ -101,6 +102,34 @@ void dumpScene(const synth::SyntheticFrame& frame, const Truth& truth, const Sta
         s.index, s.rise, s.run, s.width, 0.5 * (a.x() + b.x()), 0.5 * (a.z() + b.z()), a.y(), b.y(),
         s.tread_point_count, s.riser_point_count, s.nosing_from_line);
   }
+}
+
+void dumpNetworkViews(const synth::SyntheticFrame& frame, const Detection& detection,
+                      const SurfaceClouds& filtered_clouds) {
+  cv::Mat overlay = frame.bgr.clone();
+  overlay.setTo(cv::Scalar(0, 0, 255), detection.class_mask == kRiser);
+  overlay.setTo(cv::Scalar(255, 0, 0), detection.class_mask == kTread);
+  cv::addWeighted(frame.bgr, 0.5, overlay, 0.5, 0.0, overlay);
+  for (const StairLine& line : detection.lines) {
+    cv::line(overlay, line.start, line.end,
+             line.type == LineType::kConvex ? cv::Scalar(255, 255, 0) : cv::Scalar(0, 255, 255),
+             2);
+  }
+  cv::imwrite("/tmp/stair_eval_network.png", overlay);
+  cv::Mat depth_view;
+  frame.depth_mm.convertTo(depth_view, CV_8U, 255.0 / 4000.0);
+  cv::imwrite("/tmp/stair_eval_depth.png", depth_view);
+  // Filtered points: tread blue, riser red; on a pixel of another class white / green.
+  cv::Mat filtered_view(frame.bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  for (const cv::Point& p : filtered_clouds.tread_pixels) {
+    const bool right = frame.class_mask.at<std::uint8_t>(p) == kTread;
+    filtered_view.at<cv::Vec3b>(p) = right ? cv::Vec3b(255, 0, 0) : cv::Vec3b(255, 255, 255);
+  }
+  for (const cv::Point& p : filtered_clouds.riser_pixels) {
+    const bool right = frame.class_mask.at<std::uint8_t>(p) == kRiser;
+    filtered_view.at<cv::Vec3b>(p) = right ? cv::Vec3b(0, 0, 255) : cv::Vec3b(0, 255, 0);
+  }
+  cv::imwrite("/tmp/stair_eval_filtered.png", filtered_view);
 }
 
 }  // namespace stairnet

@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 
 #include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/pipeline.hpp"
+#include "stairnet/surface_cloud.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 
 namespace stairnet {
@@ -24,5 +26,10 @@ struct Truth {
 // fragments' surfaces and overlays in /tmp.
 void dumpScene(const synth::SyntheticFrame& frame, const Truth& truth, const StairEstimate& e,
                const StairModelEstimator& estimator);
+
+// The network's masks and lines over the image, the depth and the filtered cloud points (right
+// class blue / red, wrong white / green) as /tmp/stair_eval_{network,depth,filtered}.png.
+void dumpNetworkViews(const synth::SyntheticFrame& frame, const Detection& detection,
+                      const SurfaceClouds& filtered_clouds);
 
 }  // namespace stairnet

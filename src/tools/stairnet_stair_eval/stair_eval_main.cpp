@@ -1,8 +1,10 @@
 // stairnet_stair_eval: accuracy of the 3D stair model on generated scenes with exact ground
 // truth (`make eval`). For each scene the geometry runs on (a) the ground-truth class mask with
 // the generator's D435i-like noisy depth and, with --model, (b) the network's own mask and lines
-// (stairnet::Pipeline). Prints errors by distance bin; --json writes them too.
+// (stairnet::StairPerception, as the node runs it). Prints errors by distance bin; --json
+// writes them too.
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,26 +15,21 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
+#include "accuracy_tables.hpp"
 #include "eval_statistics.hpp"
 #include "foothold_scoring.hpp"
+#include "frame_scoring.hpp"
 #include "non_stair_eval.hpp"
 #include "scene_dump.hpp"
 #include "source_tables.hpp"
-#include "stairnet/geometry/stair_model.hpp"
 #include "stairnet/geometry/stair_model_fusion.hpp"
-#include "stairnet/geometry/stair_surface_filter.hpp"
-#include "stairnet/pipeline.hpp"
+#include "stairnet/stair_perception.hpp"
 #include "stairnet/stopwatch.hpp"
 #include "stairnet/surface_cloud.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 #include "stairnet/synth/scene_parameters.hpp"
 #include "stairnet/synth/seeded_random.hpp"
 #include "stairnet/synth/visible_lines.hpp"
-#include "stairnet/synth/visible_steps.hpp"
 
 namespace stairnet {
 namespace {
@@ -133,433 +130,236 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// Truth of one frame: scene_dump.hpp.
-
-// Distance from p to the segment ab.
-double segmentDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                       const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-  return (a + t * ab - p).norm();
-}
-
-// The true step an estimated step lies on: the nearest nosing in stair-frame x and z, when
-// within max_error (metres); 0 when none.
-int matchStep(const synth::SyntheticFrame& frame, const Truth& truth, const StairStepEstimate& step,
-              double max_error) {
-  const synth::StairLayout layout(frame.geometry.shape);
-  const Eigen::Vector3d nosing =
-      truth.stair_from_world * (0.5 * (step.nosing_start + step.nosing_end));
-  int best = 0;
-  for (int k = 1; k <= frame.geometry.shape.step_count; ++k) {
-    const double e = std::hypot(nosing.x() - layout.nosingX(k), nosing.z() - layout.treadHeight(k));
-    if (e < max_error) {
-      max_error = e;
-      best = k;
-    }
-  }
-  return best;
-}
-
-// Visible steps: synth::visibleSteps.
-Truth groundTruth(const synth::SyntheticFrame& frame, int min_pixels) {
-  Truth truth;
-  truth.stair_from_world = frame.geometry.world_from_stair.inverse();
-  const int steps = frame.geometry.shape.step_count;
-  const synth::StairLayout layout(frame.geometry.shape);
-  const Eigen::Vector3d camera = frame.world_from_camera.translation();
-  truth.nosing_distance.assign(static_cast<std::size_t>(steps) + 1, NAN);
-  for (int k = 1; k <= steps; ++k) {
-    const Eigen::Vector3d a =
-        frame.geometry.world_from_stair *
-        Eigen::Vector3d(layout.nosingX(k), -layout.halfWidth(), layout.treadHeight(k));
-    const Eigen::Vector3d b =
-        frame.geometry.world_from_stair *
-        Eigen::Vector3d(layout.nosingX(k), layout.halfWidth(), layout.treadHeight(k));
-    truth.nosing_distance[static_cast<std::size_t>(k)] = segmentDistance(camera, a, b);
-  }
-  truth.visible = synth::visibleSteps(frame, min_pixels);
-  for (int k : truth.visible) {
-    if (truth.nosing_distance[static_cast<std::size_t>(k)] <= eval::kNearRange) ++truth.near_steps;
-  }
-  return truth;
-}
-
-eval::FrameResult compare(const synth::SyntheticFrame& frame, const Truth& truth,
-                          const StairEstimate& estimate, double geometry_ms) {
-  eval::FrameResult r;
-  const synth::StairShape& shape = frame.geometry.shape;
-  r.distance = frame.parameters.camera.distance;
-  r.gt_ascending = frame.geometry.direction == synth::StairDirection::kAscending;
-  r.gt_visible_steps = static_cast<int>(truth.visible.size());
-  r.detected = estimate.detected;
-  r.steps = estimate.step_count;
-  // Near count: an estimated step on a true one takes that step's distance (a nosing placed a
-  // few centimetres off must not move a step across the range's edge), others their own.
-  r.gt_near_steps = truth.near_steps;
-  for (const StairStepEstimate& step : estimate.steps) {
-    const int k = matchStep(frame, truth, step, 0.5 * std::min(shape.rise, shape.run));
-    const double distance = k > 0 ? truth.nosing_distance[static_cast<std::size_t>(k)]
-                                  : segmentDistance(frame.world_from_camera.translation(),
-                                                    step.nosing_start, step.nosing_end);
-    if (distance <= eval::kNearRange) ++r.near_steps;
-  }
-  r.geometry_ms = geometry_ms;
-  r.direction_right = estimate.direction ==
-                      (r.gt_ascending ? StairDirection::kAscending : StairDirection::kDescending);
-  r.rise_error = std::abs(estimate.mean_rise - shape.rise);
-  r.run_error = std::abs(estimate.mean_run - shape.run);
-  r.width_error = std::abs(estimate.width - shape.width);
-  // Origin against the nearest true nosing (stair-frame x and z; the lateral centre depends on
-  // how much of the width is in view).
-  const Eigen::Vector3d origin = truth.stair_from_world * estimate.stair_pose.translation();
-  const synth::StairLayout layout(shape);
-  r.nosing_error = NAN;
-  for (int k = 1; k <= shape.step_count; ++k) {
-    const double e = std::hypot(origin.x() - layout.nosingX(k), origin.z() - layout.treadHeight(k));
-    if (!(e >= r.nosing_error)) r.nosing_error = e;
-  }
-  const Eigen::Vector3d climb = truth.stair_from_world.linear() * estimate.climbDirection();
-  r.yaw_error_deg = std::abs(std::atan2(climb.y(), climb.x())) * 180.0 / M_PI;
-  return r;
-}
-
-// Which true steps the estimate's steps lie on (nearest nosing in x and z; "?" when none is
-// within 5 cm), beside the visible ones: shows whether a count is off at an end or inside.
-std::string stepMatches(const synth::SyntheticFrame& frame, const Truth& truth,
-                        const StairEstimate& estimate) {
-  std::string text = "visible";
-  for (int k : truth.visible) text += " " + std::to_string(k);
-  text += " | found";
-  for (const StairStepEstimate& step : estimate.steps) {
-    const int k = matchStep(frame, truth, step, 0.05);
-    text += k > 0 ? " " + std::to_string(k) : " ?";
-  }
-  return text;
-}
-
-// Published cloud points on ground-truth pixels of their class, per class.
-struct CloudPrecision {
-  long long on_truth[2] = {0, 0};
-  long long on_background[2] = {0, 0};  // ... on no stair surface (floor, walls)
-  long long total[2] = {0, 0};
-
-  void add(const SurfaceClouds& clouds, const cv::Mat& truth_mask) {
-    const auto count = [&](const std::vector<cv::Point>& pixels, SurfaceClass surface, int slot) {
-      for (const cv::Point& p : pixels) {
-        const std::uint8_t truth = truth_mask.at<std::uint8_t>(p);
-        on_truth[slot] += truth == surface;
-        on_background[slot] += truth != kRiser && truth != kTread;
-      }
-      total[slot] += static_cast<long long>(pixels.size());
-    };
-    count(clouds.riser_pixels, kRiser, 0);
-    count(clouds.tread_pixels, kTread, 1);
-  }
-  CloudPrecision& operator+=(const CloudPrecision& other) {
-    for (int slot = 0; slot < 2; ++slot) {
-      on_truth[slot] += other.on_truth[slot];
-      on_background[slot] += other.on_background[slot];
-      total[slot] += other.total[slot];
-    }
-    return *this;
-  }
-  double percent(int slot) const {
-    return total[slot] > 0 ? 100.0 * static_cast<double>(on_truth[slot]) / total[slot] : NAN;
-  }
-};
-
-void printRows(const std::string& title, const std::vector<eval::FrameResult>& frames,
-               std::vector<eval::Row>& rows) {
-  rows.clear();
-  for (const eval::DistanceBin& bin : eval::reportBins()) {
-    rows.push_back(eval::makeRow(bin.label(), frames, bin.low, bin.high));
-  }
-  rows.push_back(eval::makeRow("0.5-3.0 m", frames, 0.5, 3.0));
-  rows.push_back(eval::makeRow("all", frames, 0.0, 1e9));
-  std::printf("\n%s\n", title.c_str());
-  // Detection rate: frames with at least two visible steps (one lone surface is no stair);
-  // count exact among those; errors and direction over the detected frames.
-  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %-13s | %6s | %-6s %-6s | %5s\n",
-              "distance", "frames", ">=2vis", "detect", "rise mm", "run mm", "width mm", "count",
-              "count <= 3 m", "dir", "nosing", "yaw", "ms");
-  std::printf("%-10s %6s %6s %6s | %-13s | %-13s | %-13s | %6s | %-13s | %6s | %-6s %-6s | %5s\n",
-              "", "", "steps", "%", "med / p95", "med / p95", "med / p95", "exact%",
-              "frames exact%", "right%", "med mm", "med deg", "mean");
-  const auto percent = [](int a, int b) { return b > 0 ? 100.0 * a / b : NAN; };
-  for (const eval::Row& row : rows) {
-    std::printf(
-        "%-10s %6d %6d %5.1f%% | %5.1f / %5.1f | %5.1f / %5.1f | %5.1f / %5.1f | %5.1f%% | "
-        "%5d %5.1f%% | %5.1f%% | %6.1f %6.2f | %5.2f\n",
-        row.label.c_str(), row.frames, row.multi_step, percent(row.detected_multi, row.multi_step),
-        1e3 * row.rise.median, 1e3 * row.rise.p95, 1e3 * row.run.median, 1e3 * row.run.p95,
-        1e3 * row.width.median, 1e3 * row.width.p95, percent(row.count_exact, row.multi_step),
-        row.near_multi, percent(row.near_count_exact, row.near_multi),
-        percent(row.direction_right, row.detected), 1e3 * row.nosing.median, row.yaw.median,
-        row.mean_geometry_ms);
-  }
-}
-
-// The 3D stair model's targets on the 0.5-3 m row.
-bool checkTargets(const eval::Row& row, bool network) {
-  const double rise_median = network ? 0.015 : 0.005;
-  const double rise_p95 = network ? INFINITY : 0.015;
-  bool pass = row.rise.median <= rise_median && row.run.median <= rise_median &&
-              row.rise.p95 <= rise_p95 && row.run.p95 <= rise_p95;
-  std::printf("targets 0.5-3 m: rise/run median <= %.0f mm%s", 1e3 * rise_median,
-              network ? "" : ", 95th <= 15 mm");
-  if (network) {
-    const double count =
-        row.multi_step > 0 ? static_cast<double>(row.count_exact) / row.multi_step : 0;
-    const double direction =
-        row.detected > 0 ? static_cast<double>(row.direction_right) / row.detected : 0;
-    pass = pass && count >= 0.90 && direction >= 0.98;
-    std::printf(", step count exact >= 90 %%, direction >= 98 %%");
-  }
-  std::printf(": %s\n", pass ? "PASS" : "FAIL");
-  return pass;
-}
-
-void writeJson(std::ostream& out, const std::string& name, const std::vector<eval::Row>& rows,
-               bool last) {
-  const auto number = [](double v) {
-    if (!std::isfinite(v)) return std::string("null");
-    char text[32];
-    std::snprintf(text, sizeof(text), "%.6g", v);
-    return std::string(text);
-  };
-  const auto summary = [&](const eval::Summary& s) {
-    return "{\"count\": " + std::to_string(s.count) + ", \"median\": " + number(s.median) +
-           ", \"p95\": " + number(s.p95) + "}";
-  };
-  out << "  \"" << name << "\": [\n";
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const eval::Row& r = rows[i];
-    out << "    {\"distance\": \"" << r.label << "\", \"frames\": " << r.frames
-        << ", \"with_visible_steps\": " << r.with_steps << ", \"detected\": " << r.detected
-        << ", \"multi_step_frames\": " << r.multi_step
-        << ", \"detected_multi_step\": " << r.detected_multi
-        << ", \"step_count_exact\": " << r.count_exact
-        << ", \"near_multi_step_frames\": " << r.near_multi
-        << ", \"near_step_count_exact\": " << r.near_count_exact
-        << ", \"direction_right\": " << r.direction_right
-        << ", \"rise_error_m\": " << summary(r.rise) << ", \"run_error_m\": " << summary(r.run)
-        << ", \"width_error_m\": " << summary(r.width)
-        << ", \"nosing_error_m\": " << summary(r.nosing)
-        << ", \"yaw_error_deg\": " << summary(r.yaw)
-        << ", \"mean_geometry_ms\": " << number(r.mean_geometry_ms) << "}"
-        << (i + 1 < rows.size() ? "," : "") << "\n";
-  }
-  out << "  ]" << (last ? "" : ",") << "\n";
-}
-
 bool fileExists(const std::string& path) { return std::ifstream(path).good(); }
 
-int run(const Options& options) {
-  const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
-  synth::FrameGenerator generator;
-  synth::SyntheticFrame frame;
-  CloudParams cloud_params;
-  cloud_params.stride = options.stride;
-  cloud_params.with_color = false;
-  const SurfaceCloudBuilder cloud_builder(cloud_params);
-  StairModelParams model_params;
-  model_params.extend_flight = options.extend_flight;
-  model_params.relabel_by_depth = options.relabel_by_depth;
-  StairModelEstimator estimator(model_params);
-  // Table (b)'s surfaces, and one fusion per evaluated source for the per-source tables.
-  StairModelParams table_params = model_params;
-  table_params.surface_source = options.surface_source;
-  StairModelFusion table_fusion(table_params);
-  std::vector<std::unique_ptr<StairModelFusion>> source_fusions;
-  for (const SurfaceSource source : eval::kEvaluatedSources) {
-    StairModelParams params = model_params;
-    params.surface_source = source;
-    source_fusions.push_back(std::make_unique<StairModelFusion>(params));
-  }
-  eval::SourceResults source_results;
-  const SurfaceClouds blind_clouds;
-  const int min_pixels = estimator.params().min_surface_pixels;
+// The chain as the node runs it, without the tracker (every scene is a new stair); the clouds
+// are filtered so that both the masks' and the filtered clouds can be scored.
+StairPerceptionParams perceptionParams(const Options& options, SurfaceSource source) {
+  StairPerceptionParams params;
+  params.post.cloud.stride = options.stride;
+  params.post.cloud.with_color = false;
+  params.model.extend_flight = options.extend_flight;
+  params.model.relabel_by_depth = options.relabel_by_depth;
+  params.model.surface_source = source;
+  params.filter_clouds = true;
+  params.track = false;
+  return params;
+}
 
-  std::unique_ptr<Pipeline> pipeline;
-  if (!options.model.empty()) {
-    if (fileExists(options.model)) {
-      PipelineConfig config;
-      config.model.path = options.model;
-      config.model.device = options.device;
-      config.post.cloud = cloud_params;
-      pipeline = std::make_unique<Pipeline>(config);
-    } else {
-      std::printf("model %s not found: skipping the network evaluation\n", options.model.c_str());
+// Every scene of the run: (a) the ground-truth masks, (b) the network, and the per-source
+// studies on the network's outputs; then the tables, the false stairs and the JSON.
+class StairEvaluation {
+ public:
+  explicit StairEvaluation(const Options& options)
+      : options_(options),
+        intrinsics_(synth::d435iColorIntrinsics({640, 480})),
+        ground_truth_(perceptionParams(options, SurfaceSource::kNetwork)) {
+    ground_truth_params_ = ground_truth_.params();
+    for (const SurfaceSource source : eval::kEvaluatedSources) {
+      source_fusions_.push_back(
+          std::make_unique<StairModelFusion>(perceptionParams(options, source).model));
     }
+    if (options.model.empty()) return;
+    if (!fileExists(options.model)) {
+      std::printf("model %s not found: skipping the network evaluation\n", options.model.c_str());
+      return;
+    }
+    ModelOptions model;
+    model.path = options.model;
+    model.device = options.device;
+    network_ = std::make_unique<StairPerception>(
+        model, perceptionParams(options, options.surface_source));
   }
 
-  std::vector<eval::FrameResult> gt_results, net_results;
-  // Footholds per source, at the targets' 0.5-3 m.
-  eval::FootholdScorer gt_footholds, net_footholds;
-  // The network's clouds as the node publishes them: the masks' points, and with ~filter_clouds
-  // those on the estimated stair's surfaces.
-  CloudPrecision mask_precision, filtered_precision;
-  StairSurfaceFilter surface_filter;
-  SurfaceClouds filtered_clouds;
-  SurfaceClouds clouds;
-  StairEstimate estimate;
-  std::vector<StairLine> lines;
-  Detection detection;
-  for (int i = 0; i < options.scenes; ++i) {
-    if (options.only >= 0 && i != options.only) continue;
-    const std::uint64_t seed = synth::deriveSeed(options.seed, static_cast<std::uint64_t>(i));
-    generator.generate(seed, intrinsics, frame);
-    const Truth truth = groundTruth(frame, min_pixels);
+  void scene(int index) {
+    const std::uint64_t seed = synth::deriveSeed(options_.seed, static_cast<std::uint64_t>(index));
+    generator_.generate(seed, intrinsics_, frame_);
+    const Truth truth = eval::groundTruth(frame_, ground_truth_params_.model.min_surface_pixels);
+    pose_.target_from_camera = frame_.world_from_camera;
+    pose_.gravity = -Eigen::Vector3d::UnitZ();
+    input_.image = frame_.bgr;
+    input_.order = ColorOrder::kBGR;
+    input_.depth = frame_.depth_mm;
+    input_.depth_intrinsics = intrinsics_;
+    groundTruthMasks(index, seed, truth);
+    if (network_) networkMasks(seed, truth);
+  }
 
-    StairObservation observation;
-    observation.intrinsics = intrinsics;
-    observation.target_from_camera = frame.world_from_camera;
-    observation.gravity = -Eigen::Vector3d::UnitZ();
-    observation.gravity_aligned = true;
-    observation.depth = &frame.depth_mm;
+  int report();
 
-    // (a) Ground-truth masks, noisy depth.
-    cloud_builder.build(frame.class_mask, frame.depth_mm, intrinsics, cv::Mat(), ColorOrder::kBGR,
-                        clouds);
-    lines = synth::asStairLines(frame.lines);
-    observation.clouds = &clouds;
-    observation.lines = options.gt_lines ? &lines : nullptr;
-    Stopwatch watch;
-    estimator.estimate(observation, estimate);
-    eval::FrameResult result = compare(frame, truth, estimate, watch.lap());
+ private:
+  // (a) Ground-truth masks, noisy depth.
+  void groundTruthMasks(int index, std::uint64_t seed, const Truth& truth) {
+    SurfaceCloudBuilder(ground_truth_params_.post.cloud)
+        .build(frame_.class_mask, frame_.depth_mm, intrinsics_, cv::Mat(), ColorOrder::kBGR,
+               truth_detection_.clouds);
+    truth_detection_.lines.clear();
+    if (options_.gt_lines) truth_detection_.lines = synth::asStairLines(frame_.lines);
+    const FrameResult& r = ground_truth_.processDetection(truth_detection_, input_, pose_);
+    eval::FrameResult result = eval::compare(frame_, truth, r.stair, r.timings.stair_model_ms);
     result.seed = seed;
-    gt_results.push_back(result);
-    gt_footholds.add(frame, estimate);
-    if (options.verbose) {
+    gt_results_.push_back(result);
+    gt_footholds_.add(frame_, r.stair);
+    if (options_.verbose) {
       std::printf(
           "scene %3d seed %llu %s d %.2f vis %d -> det %d steps %d dir %s rise %.1f run %.1f "
           "width %.1f mm nosing %.1f mm yaw %.2f\n",
-          i, static_cast<unsigned long long>(seed), result.gt_ascending ? "asc " : "desc",
+          index, static_cast<unsigned long long>(seed), result.gt_ascending ? "asc " : "desc",
           result.distance, result.gt_visible_steps, result.detected, result.steps,
-          stairDirectionName(estimate.direction), 1e3 * result.rise_error, 1e3 * result.run_error,
+          stairDirectionName(r.stair.direction), 1e3 * result.rise_error, 1e3 * result.run_error,
           1e3 * result.width_error, 1e3 * result.nosing_error, result.yaw_error_deg);
     }
-    if (options.only >= 0) dumpScene(frame, truth, estimate, estimator);
-
-    // (b) The network.
-    if (pipeline) {
-      eval::runNetwork(*pipeline, frame.bgr, frame.depth_mm, intrinsics, detection, observation);
-      // Every source from the same network outputs, then with the network blind.
-      for (std::size_t s = 0; s < source_fusions.size(); ++s) {
-        Stopwatch source_watch;
-        source_fusions[s]->estimate(observation, estimate);
-        source_results.seen[s].push_back(compare(frame, truth, estimate, source_watch.lap()));
-        StairObservation blind = observation;
-        blind.clouds = &blind_clouds;
-        blind.lines = nullptr;
-        source_fusions[s]->estimate(blind, estimate);
-        source_results.blind[s].push_back(compare(frame, truth, estimate, 0.0));
-      }
-      Stopwatch net_watch;
-      table_fusion.estimate(observation, estimate);
-      eval::FrameResult net = compare(frame, truth, estimate, net_watch.lap());
-      mask_precision.add(detection.clouds, frame.class_mask);
-      filtered_clouds = detection.clouds;
-      surface_filter.apply(estimate, frame.world_from_camera, filtered_clouds);
-      CloudPrecision frame_precision;
-      frame_precision.add(filtered_clouds, frame.class_mask);
-      filtered_precision += frame_precision;
-      net.seed = seed;
-      net_results.push_back(net);
-      net_footholds.add(frame, estimate);
-      if (options.only >= 0) {
-        cv::Mat overlay = frame.bgr.clone();
-        overlay.setTo(cv::Scalar(0, 0, 255), detection.class_mask == kRiser);
-        overlay.setTo(cv::Scalar(255, 0, 0), detection.class_mask == kTread);
-        cv::addWeighted(frame.bgr, 0.5, overlay, 0.5, 0.0, overlay);
-        for (const StairLine& line : detection.lines) {
-          cv::line(
-              overlay, line.start, line.end,
-              line.type == LineType::kConvex ? cv::Scalar(255, 255, 0) : cv::Scalar(0, 255, 255),
-              2);
-        }
-        cv::imwrite("/tmp/stair_eval_network.png", overlay);
-        cv::Mat depth_view;
-        frame.depth_mm.convertTo(depth_view, CV_8U, 255.0 / 4000.0);
-        cv::imwrite("/tmp/stair_eval_depth.png", depth_view);
-        // Filtered points: tread blue, riser red; on a pixel of another class white / green.
-        cv::Mat filtered_view(frame.bgr.size(), CV_8UC3, cv::Scalar(0, 0, 0));
-        for (const cv::Point& p : filtered_clouds.tread_pixels) {
-          const bool right = frame.class_mask.at<std::uint8_t>(p) == kTread;
-          filtered_view.at<cv::Vec3b>(p) = right ? cv::Vec3b(255, 0, 0) : cv::Vec3b(255, 255, 255);
-        }
-        for (const cv::Point& p : filtered_clouds.riser_pixels) {
-          const bool right = frame.class_mask.at<std::uint8_t>(p) == kRiser;
-          filtered_view.at<cv::Vec3b>(p) = right ? cv::Vec3b(0, 0, 255) : cv::Vec3b(0, 255, 0);
-        }
-        cv::imwrite("/tmp/stair_eval_filtered.png", filtered_view);
-        dumpScene(frame, truth, estimate, table_fusion.networkEstimator());
-      }
-      if (options.verbose) {
-        std::printf(
-            "          network: det %d steps %d (near %d of %d) dir %s rise %.1f run %.1f mm "
-            "nosing %.1f mm | tread points %lld on tread %.1f %% background %lld | %s\n",
-            net.detected, net.steps, net.near_steps, net.gt_near_steps,
-            stairDirectionName(estimate.direction), 1e3 * net.rise_error, 1e3 * net.run_error,
-            1e3 * net.nosing_error, frame_precision.total[1], frame_precision.percent(1),
-            frame_precision.on_background[1], stepMatches(frame, truth, estimate).c_str());
-      }
+    if (options_.only >= 0) {
+      dumpScene(frame_, truth, r.stair, ground_truth_.stairModel().networkEstimator());
     }
   }
 
-  std::printf("stairnet_stair_eval: %d scenes, seed %llu, stride %d\n", options.scenes,
-              options.seed, options.stride);
+  // (b) The network, and every surface source from the same network outputs, then with the
+  // network blind.
+  void networkMasks(std::uint64_t seed, const Truth& truth) {
+    const FrameResult& r = network_->process(input_, pose_);
+    StairObservation observation;
+    observation.clouds = &r.detection.clouds;
+    observation.lines = &r.detection.lines;
+    observation.intrinsics = intrinsics_;
+    observation.line_image_size = frame_.bgr.size();
+    observation.target_from_camera = frame_.world_from_camera;
+    observation.gravity = *pose_.gravity;
+    observation.depth = &frame_.depth_mm;
+    StairEstimate estimate;
+    for (std::size_t s = 0; s < source_fusions_.size(); ++s) {
+      Stopwatch source_watch;
+      source_fusions_[s]->estimate(observation, estimate);
+      sources_.seen[s].push_back(eval::compare(frame_, truth, estimate, source_watch.lap()));
+      StairObservation blind = observation;
+      blind.clouds = &blind_clouds_;
+      blind.lines = nullptr;
+      source_fusions_[s]->estimate(blind, estimate);
+      sources_.blind[s].push_back(eval::compare(frame_, truth, estimate, 0.0));
+    }
+    eval::FrameResult net = eval::compare(frame_, truth, r.stair, r.timings.stair_model_ms);
+    mask_precision_.add(r.detection.clouds, frame_.class_mask);
+    eval::CloudPrecision frame_precision;
+    frame_precision.add(r.clouds(), frame_.class_mask);
+    filtered_precision_ += frame_precision;
+    net.seed = seed;
+    net_results_.push_back(net);
+    net_footholds_.add(frame_, r.stair);
+    if (options_.only >= 0) {
+      dumpNetworkViews(frame_, r.detection, r.clouds());
+      dumpScene(frame_, truth, r.stair, network_->stairModel().networkEstimator());
+    }
+    if (options_.verbose) {
+      std::printf(
+          "          network: det %d steps %d (near %d of %d) dir %s rise %.1f run %.1f mm "
+          "nosing %.1f mm | tread points %lld on tread %.1f %% background %lld | %s\n",
+          net.detected, net.steps, net.near_steps, net.gt_near_steps,
+          stairDirectionName(r.stair.direction), 1e3 * net.rise_error, 1e3 * net.run_error,
+          1e3 * net.nosing_error, frame_precision.total[1], frame_precision.percent(1),
+          frame_precision.on_background[1], eval::stepMatches(frame_, truth, r.stair).c_str());
+    }
+  }
+
+  void printCloudPrecision() const;
+  void writeJsonReport(const std::vector<eval::Row>& gt_rows,
+                       const std::vector<eval::Row>& net_rows,
+                       const std::array<std::vector<eval::Row>, 3>& source_rows,
+                       const eval::NonStairResults& non_stair) const;
+
+  const Options options_;
+  const PinholeIntrinsics intrinsics_;
+  synth::FrameGenerator generator_;
+  synth::SyntheticFrame frame_;
+  FrameInput input_;
+  FramePose pose_;
+  StairPerception ground_truth_;
+  StairPerceptionParams ground_truth_params_;
+  Detection truth_detection_;
+  std::unique_ptr<StairPerception> network_;
+  // One fusion per evaluated source for the per-source tables.
+  std::vector<std::unique_ptr<StairModelFusion>> source_fusions_;
+  const SurfaceClouds blind_clouds_;
+  std::vector<eval::FrameResult> gt_results_, net_results_;
+  eval::SourceResults sources_;
+  // Footholds per source, at the targets' 0.5-3 m.
+  eval::FootholdScorer gt_footholds_, net_footholds_;
+  // The network's clouds as the node publishes them: the masks' points, and with ~filter_clouds
+  // those on the estimated stair's surfaces.
+  eval::CloudPrecision mask_precision_, filtered_precision_;
+};
+
+void StairEvaluation::printCloudPrecision() const {
+  const eval::CloudPrecision& mask = mask_precision_;
+  const eval::CloudPrecision& filtered = filtered_precision_;
+  std::printf(
+      "cloud points on ground-truth pixels of their class (all frames): masks riser %.1f %% "
+      "tread %.1f %%; filtered to the stair (~filter_clouds) riser %.1f %% tread %.1f %% "
+      "(off the stair: riser %.1f %% tread %.1f %%; keeps riser %.1f %% tread %.1f %% of the "
+      "masks' right points)\n",
+      mask.percent(0), mask.percent(1), filtered.percent(0), filtered.percent(1),
+      100.0 * filtered.on_background[0] / std::max(1LL, filtered.total[0]),
+      100.0 * filtered.on_background[1] / std::max(1LL, filtered.total[1]),
+      100.0 * filtered.on_truth[0] / std::max(1LL, mask.on_truth[0]),
+      100.0 * filtered.on_truth[1] / std::max(1LL, mask.on_truth[1]));
+}
+
+void StairEvaluation::writeJsonReport(const std::vector<eval::Row>& gt_rows,
+                                      const std::vector<eval::Row>& net_rows,
+                                      const std::array<std::vector<eval::Row>, 3>& source_rows,
+                                      const eval::NonStairResults& non_stair) const {
+  std::ofstream out(options_.json);
+  if (!out) throw std::runtime_error("cannot write " + options_.json);
+  out << "{\n  \"scenes\": " << options_.scenes << ",\n  \"seed\": " << options_.seed
+      << ",\n  \"stride\": " << options_.stride << ",\n";
+  eval::writeJson(out, "ground_truth_masks", gt_rows, false);
+  if (network_) {
+    eval::writeJson(out, "network", net_rows, false);
+    eval::writeSourceJson(out, source_rows);
+    out << ",\n";
+  }
+  eval::writeNonStairJson(out, non_stair);
+  out << ",\n  \"footholds\": {\"ground_truth_masks\": " << gt_footholds_.json();
+  if (network_) out << ", \"network\": " << net_footholds_.json();
+  out << "}\n}\n";
+}
+
+int StairEvaluation::report() {
+  std::printf("stairnet_stair_eval: %d scenes, seed %llu, stride %d\n", options_.scenes,
+              options_.seed, options_.stride);
   std::vector<eval::Row> gt_rows, net_rows;
-  printRows("(a) ground-truth masks + noisy depth" +
-                std::string(options.gt_lines ? " + ground-truth lines" : ""),
-            gt_results, gt_rows);
-  bool pass = checkTargets(gt_rows[eval::reportBins().size()], false);
-  if (pipeline) {
-    printRows("(b) network masks and lines (" + options.model + "), surface source " +
-                  surfaceSourceName(options.surface_source),
-              net_results, net_rows);
-    pass = checkTargets(net_rows[eval::reportBins().size()], true) && pass;
-    std::printf(
-        "cloud points on ground-truth pixels of their class (all frames): masks riser %.1f %% "
-        "tread %.1f %%; filtered to the stair (~filter_clouds) riser %.1f %% tread %.1f %% "
-        "(off the stair: riser %.1f %% tread %.1f %%; keeps riser %.1f %% tread %.1f %% of the "
-        "masks' right points)\n",
-        mask_precision.percent(0), mask_precision.percent(1), filtered_precision.percent(0),
-        filtered_precision.percent(1),
-        100.0 * filtered_precision.on_background[0] / std::max(1LL, filtered_precision.total[0]),
-        100.0 * filtered_precision.on_background[1] / std::max(1LL, filtered_precision.total[1]),
-        100.0 * filtered_precision.on_truth[0] / std::max(1LL, mask_precision.on_truth[0]),
-        100.0 * filtered_precision.on_truth[1] / std::max(1LL, mask_precision.on_truth[1]));
+  eval::printRows("(a) ground-truth masks + noisy depth" +
+                      std::string(options_.gt_lines ? " + ground-truth lines" : ""),
+                  gt_results_, gt_rows);
+  bool pass = eval::checkTargets(gt_rows[eval::reportBins().size()], false);
+  if (network_) {
+    eval::printRows("(b) network masks and lines (" + options_.model + "), surface source " +
+                        surfaceSourceName(options_.surface_source),
+                    net_results_, net_rows);
+    pass = eval::checkTargets(net_rows[eval::reportBins().size()], true) && pass;
+    printCloudPrecision();
   }
   // Footholds per source; reported, not (yet) part of the exit status.
-  eval::reportFootholds({{"ground-truth-masks", &gt_footholds, 70.0},
-                         {"network", pipeline ? &net_footholds : nullptr, 50.0}});
+  eval::reportFootholds({{"ground-truth-masks", &gt_footholds_, 70.0},
+                         {"network", network_ ? &net_footholds_ : nullptr, 50.0}});
   std::array<std::vector<eval::Row>, 3> source_rows;
-  if (pipeline) source_rows = eval::printSourceTables(source_results);
+  if (network_) source_rows = eval::printSourceTables(sources_);
   const eval::NonStairResults non_stair =
-      options.only >= 0
-          ? eval::NonStairResults()
-          : eval::evaluateNonStairScenes(options.seed, options.non_stair, options.single_steps,
-                                         options.top_edge, pipeline.get(), source_fusions);
+      options_.only >= 0 ? eval::NonStairResults()
+                         : eval::evaluateNonStairScenes(
+                               options_.seed, options_.non_stair, options_.single_steps,
+                               options_.top_edge, network_ ? network_->pipeline() : nullptr,
+                               source_fusions_);
   eval::printNonStairResults(non_stair);
-  if (!options.json.empty()) {
-    std::ofstream out(options.json);
-    if (!out) throw std::runtime_error("cannot write " + options.json);
-    out << "{\n  \"scenes\": " << options.scenes << ",\n  \"seed\": " << options.seed
-        << ",\n  \"stride\": " << options.stride << ",\n";
-    writeJson(out, "ground_truth_masks", gt_rows, false);
-    if (pipeline) {
-      writeJson(out, "network", net_rows, false);
-      eval::writeSourceJson(out, source_rows);
-      out << ",\n";
-    }
-    eval::writeNonStairJson(out, non_stair);
-    out << ",\n  \"footholds\": {\"ground_truth_masks\": " << gt_footholds.json();
-    if (pipeline) out << ", \"network\": " << net_footholds.json();
-    out << "}\n}\n";
-  }
+  if (!options_.json.empty()) writeJsonReport(gt_rows, net_rows, source_rows, non_stair);
   return pass ? 0 : 2;
+}
+
+int run(const Options& options) {
+  StairEvaluation evaluation(options);
+  for (int i = 0; i < options.scenes; ++i) {
+    if (options.only < 0 || i == options.only) evaluation.scene(i);
+  }
+  return evaluation.report();
 }
 
 }  // namespace
