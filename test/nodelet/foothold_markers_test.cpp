@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "stairnet_ros/stair_geometry_stage.hpp"
+#include "stairnet_ros/stair_model_parameters.hpp"
 #include "stairnet_ros/stair_model_message.hpp"
 
 namespace stairnet_ros {

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "stairnet/class_mask.hpp"
+#include "stairnet/stair_perception.hpp"
+#include "stairnet_ros/geometry_markers.hpp"
 
 namespace stairnet_ros {
 namespace {
@@ -29,6 +31,23 @@ stairnet::Detection detectionWithLines() {
   return detection;
 }
 
+// The FrameResult of `detection` with `depth` (may be empty), without the 3D stair model.
+const stairnet::FrameResult& resultOf(stairnet::StairPerception& perception,
+                                      const stairnet::Detection& detection, const cv::Mat& depth,
+                                      const stairnet::PinholeIntrinsics& k = {}) {
+  stairnet::FrameInput input;
+  input.image = cv::Mat(120, 160, CV_8UC3, cv::Scalar(0, 0, 0));
+  input.depth = depth;
+  input.depth_intrinsics = k;
+  return perception.processDetection(detection, input, stairnet::FramePose());
+}
+
+stairnet::StairPerceptionParams noStairModel() {
+  stairnet::StairPerceptionParams params;
+  params.stair_model = false;
+  return params;
+}
+
 std_msgs::Header header() {
   std_msgs::Header h;
   h.stamp = ros::Time(100, 200);
@@ -44,8 +63,7 @@ TEST(StairModelMessage, LinesGet3dEndpointsFromTheDepth) {
   k.cy = 59.5;
   k.width = 160;
   k.height = 120;
-  stairnet::DepthLookup lookup;
-  lookup.reset(depth, k, {160, 120}, 0.2, 6.0);
+  stairnet::StairPerception perception(noStairModel());
   StairModelTimings timings;
   timings.inference_ms = 20.0;
   timings.postprocess_ms = 3.0;
@@ -53,7 +71,7 @@ TEST(StairModelMessage, LinesGet3dEndpointsFromTheDepth) {
   timings.overhead_cpu_ms = 2.5;
 
   StairModel model;
-  fillStairModel(detectionWithLines(), lookup, header(), timings, StairModelParams(), model);
+  fillStairModel(resultOf(perception, detectionWithLines(), depth, k), header(), timings, model);
   EXPECT_EQ(model.header.stamp, ros::Time(100, 200));
   EXPECT_EQ(model.header.frame_id, "camera_color_optical_frame");
   ASSERT_EQ(model.lines.size(), 2u);
@@ -90,9 +108,9 @@ TEST(StairModelMessage, LinesGet3dEndpointsFromTheDepth) {
 }
 
 TEST(StairModelMessage, WithoutDepthThe3dEndpointsAreNaN) {
+  stairnet::StairPerception perception(noStairModel());
   StairModel model;
-  fillStairModel(detectionWithLines(), stairnet::DepthLookup(), header(), {}, StairModelParams(),
-                 model);
+  fillStairModel(resultOf(perception, detectionWithLines(), cv::Mat()), header(), {}, model);
   ASSERT_EQ(model.lines.size(), 2u);
   EXPECT_TRUE(std::isnan(model.lines[0].start.x));
   EXPECT_TRUE(std::isnan(model.lines[0].end.z));
@@ -102,18 +120,34 @@ TEST(StairModelMessage, WithoutDepthThe3dEndpointsAreNaN) {
 TEST(StairModelMessage, SurfacesAloneCountAsADetection) {
   stairnet::Detection detection;
   detection.class_mask = cv::Mat(10, 10, CV_8UC1, cv::Scalar(stairnet::kBackground));
-  StairModelParams params;
+  stairnet::StairPerceptionParams params = noStairModel();
   params.min_surface_fraction = 0.05;
+  stairnet::StairPerception perception(params);
   StairModel model;
-  fillStairModel(detection, stairnet::DepthLookup(), header(), {}, params, model);
+  fillStairModel(resultOf(perception, detection, cv::Mat()), header(), {}, model);
   EXPECT_FALSE(model.detected);
   EXPECT_FLOAT_EQ(model.confidence, 0.0f);
 
   detection.class_mask(cv::Rect(0, 0, 5, 1)).setTo(stairnet::kTread);  // 5 %
-  EXPECT_DOUBLE_EQ(surfaceFraction(detection.class_mask), 0.05);
-  fillStairModel(detection, stairnet::DepthLookup(), header(), {}, params, model);
+  EXPECT_DOUBLE_EQ(stairnet::surfaceFraction(detection.class_mask), 0.05);
+  fillStairModel(resultOf(perception, detection, cv::Mat()), header(), {}, model);
   EXPECT_TRUE(model.detected);
   EXPECT_TRUE(model.lines.empty());
+}
+
+TEST(StairModelMessage, NoStairDeletesTheMarkers) {
+  stairnet::StairEstimate nothing;
+  visualization_msgs::MarkerArray markers;
+  appendGeometryMarkers(nothing, header(), 0, false, markers);
+  ASSERT_EQ(markers.markers.size(), 3u);
+  for (const auto& marker : markers.markers) {
+    EXPECT_EQ(marker.action, visualization_msgs::Marker::DELETE);
+  }
+  StairModel model;
+  fillGeometryFields(nothing, model);
+  EXPECT_TRUE(std::isnan(model.mean_rise));
+  EXPECT_EQ(model.step_count, 0u);
+  EXPECT_TRUE(model.steps.empty());
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "stairnet_ros/stair_geometry_stage.hpp"
+#include "stairnet_ros/frame_pose_source.hpp"
 
 #include <cmath>
 #include <memory>
@@ -9,6 +9,11 @@
 #include <boost/make_shared.hpp>
 
 #include "geometry_test_stairs.hpp"
+#include "stairnet_ros/foothold_markers.hpp"
+#include "stairnet_ros/geometry_markers.hpp"
+#include "stairnet_ros/stair_model_message.hpp"
+#include "stairnet_ros/stair_model_parameters.hpp"
+#include "stairnet_ros/stair_model_status.hpp"
 
 namespace stairnet_ros {
 namespace {
@@ -18,15 +23,61 @@ struct Scene {
   stairnet::test::TestStair stair;
   Eigen::Isometry3d base_from_camera;
   stairnet::PinholeIntrinsics intrinsics = stairnet::test::testIntrinsics();
+  stairnet::test::RenderedStair rendered;
   stairnet::Detection detection;
 
   Scene() {
     base_from_camera = stairnet::test::cameraLookingAt(Eigen::Vector3d(-1.5, 0.0, 0.83),
                                                        Eigen::Vector3d(0.6, 0.0, 0.0));
-    stairnet::test::RenderedStair rendered;
     stairnet::test::renderTestStair(stair, base_from_camera, intrinsics, rendered);
     stairnet::test::buildTestClouds(rendered, intrinsics, 1, detection.clouds);
   }
+};
+
+// The nodelet's stair chain for a ready detection (no network): the pose from tf or the IMU
+// (FramePoseSource), StairPerception, the diagnostics and the messages, as
+// StairNetNodelet::processFrame composes them.
+class Chain {
+ public:
+  explicit Chain(std::shared_ptr<tf2_ros::Buffer> tf, StairFrameParams frames = {},
+                 stairnet::StairPerceptionParams params = {})
+      : poses_(frames, std::move(tf), params.track), perception_(params), status_(frames) {}
+
+  FramePoseSource& poses() { return poses_; }
+  stairnet::StairPerception& perception() { return perception_; }
+  const StairModelStatus& status() const { return status_; }
+  const stairnet::FrameResult& result() const { return *result_; }
+  const FrameGeometry& geometry() const { return geometry_; }
+
+  // Fills `model` and, when the tracker ran, `tracked` (returns whether it did); appends the
+  // stair markers to `markers` (may be null).
+  bool process(const stairnet::Detection& detection, const cv::Mat& depth,
+               const stairnet::PinholeIntrinsics& k, const std_msgs::Header& camera,
+               StairModel& model, visualization_msgs::MarkerArray* markers = nullptr,
+               StairModel* tracked = nullptr) {
+    geometry_ = poses_.lookup(camera);
+    stairnet::FrameInput input;
+    input.depth = depth;
+    input.depth_intrinsics = k;
+    result_ = &perception_.processDetection(detection, input, geometry_.pose);
+    status_.record(camera, geometry_, *result_, perception_);
+    std_msgs::Header stair_header = camera, fixed_header = camera;
+    stair_header.frame_id = geometry_.frame_id;
+    fixed_header.frame_id = poses_.params().fixed_frame;
+    fillStairModel(*result_, stair_header, {}, model);
+    if (markers) appendGeometryMarkers(result_->stair, stair_header, 0, false, *markers);
+    if (result_->tracking != stairnet::TrackingState::kTracked) return false;
+    if (tracked) fillTrackedStairModel(*result_, fixed_header, {}, *tracked);
+    if (markers) appendGeometryMarkers(result_->tracked_stair, fixed_header, 10, true, *markers);
+    return true;
+  }
+
+ private:
+  FramePoseSource poses_;
+  stairnet::StairPerception perception_;
+  StairModelStatus status_;
+  FrameGeometry geometry_;
+  const stairnet::FrameResult* result_ = nullptr;
 };
 
 std_msgs::Header cameraHeader(double stamp) {
@@ -53,12 +104,12 @@ std::shared_ptr<tf2_ros::Buffer> staticTf(const Scene& scene) {
   return tf;
 }
 
-class StairGeometryStageTest : public ::testing::Test {
+class FramePoseSourceTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { ros::Time::init(); }
 };
 
-TEST_F(StairGeometryStageTest, TargetFrameFromTfAndTrackedInOdom) {
+TEST_F(FramePoseSourceTest, TargetFrameFromTfAndTrackedInOdom) {
   const Scene scene;
   auto tf = std::make_shared<tf2_ros::Buffer>();
   const Eigen::Isometry3d odom_from_base =
@@ -66,7 +117,7 @@ TEST_F(StairGeometryStageTest, TargetFrameFromTfAndTrackedInOdom) {
   tf->setTransform(transform(scene.base_from_camera, "base_link", "camera_color_optical_frame"),
                    "test", true);
   tf->setTransform(transform(odom_from_base, "odom", "base_link"), "test", true);
-  StairGeometryStage stage(StairGeometryParams(), tf);
+  Chain stage(tf);
 
   StairModel tracked;
   visualization_msgs::MarkerArray markers;
@@ -74,7 +125,7 @@ TEST_F(StairGeometryStageTest, TargetFrameFromTfAndTrackedInOdom) {
     StairModel model;
     markers.markers.clear();
     const std_msgs::Header header = cameraHeader(100.0 + 0.1 * frame);
-    ASSERT_TRUE(stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), header,
+    ASSERT_TRUE(stage.process(scene.detection, scene.rendered.depth, scene.intrinsics, header,
                               model, &markers, &tracked));
     EXPECT_EQ(model.header.frame_id, "base_link");
     EXPECT_EQ(model.header.stamp, header.stamp);
@@ -107,16 +158,16 @@ TEST_F(StairGeometryStageTest, TargetFrameFromTfAndTrackedInOdom) {
   }
   EXPECT_EQ(ids, (std::set<int>{0, 1, 2, 10, 11, 12}));
   diagnostic_updater::DiagnosticStatusWrapper status;
-  stage.diagnose(status);
+  stage.status().diagnose(status);
   EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::OK) << status.message;
 }
 
-TEST_F(StairGeometryStageTest, NoTrackedStairYetMeansNaNGeometryAndAnIdentityPose) {
+TEST_F(FramePoseSourceTest, NoTrackedStairYetMeansNaNGeometryAndAnIdentityPose) {
   const Scene scene;
-  StairGeometryStage stage(StairGeometryParams(), staticTf(scene));
+  Chain stage(staticTf(scene));
   StairModel model, tracked;
   // One detection: not yet a track (track_min_hits 2), but published so subscribers see it.
-  ASSERT_TRUE(stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(),
+  ASSERT_TRUE(stage.process(scene.detection, scene.rendered.depth, scene.intrinsics,
                             cameraHeader(100.0), model, nullptr, &tracked));
   ASSERT_TRUE(model.detected);
   EXPECT_FALSE(tracked.detected);
@@ -134,32 +185,32 @@ TEST_F(StairGeometryStageTest, NoTrackedStairYetMeansNaNGeometryAndAnIdentityPos
   EXPECT_EQ(q.w, 1.0);
 }
 
-TEST_F(StairGeometryStageTest, AJumpBackInTimeResetsTheTracker) {
+TEST_F(FramePoseSourceTest, AJumpBackInTimeResetsTheTracker) {
   const Scene scene;
-  StairGeometryStage stage(StairGeometryParams(), staticTf(scene));
+  Chain stage(staticTf(scene));
   StairModel model, tracked;
   std::uint32_t first_id = 0;
   for (int frame = 0; frame < 4; ++frame) {
-    ASSERT_TRUE(stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(),
+    ASSERT_TRUE(stage.process(scene.detection, scene.rendered.depth, scene.intrinsics,
                               cameraHeader(110.0 + 0.1 * frame), model, nullptr, &tracked));
     if (tracked.detected && first_id == 0) first_id = tracked.stair_id;
   }
   ASSERT_TRUE(tracked.detected);
-  EXPECT_EQ(stage.timeJumpResets(), 0u);
+  EXPECT_EQ(stage.status().timeJumpResets(), 0u);
 
   // The bag starts over: its first frame is a fresh tracker's first detection (no track yet),
   // the next ones make the same stair with the first id again.
-  ASSERT_TRUE(stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(),
+  ASSERT_TRUE(stage.process(scene.detection, scene.rendered.depth, scene.intrinsics,
                             cameraHeader(110.0), model, nullptr, &tracked));
-  EXPECT_EQ(stage.timeJumpResets(), 1u);
+  EXPECT_EQ(stage.status().timeJumpResets(), 1u);
   EXPECT_FALSE(tracked.detected);
-  ASSERT_TRUE(stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(),
+  ASSERT_TRUE(stage.process(scene.detection, scene.rendered.depth, scene.intrinsics,
                             cameraHeader(110.1), model, nullptr, &tracked));
   ASSERT_TRUE(tracked.detected);
   EXPECT_EQ(tracked.stair_id, first_id);
-  EXPECT_EQ(stage.timeJumpResets(), 1u);
+  EXPECT_EQ(stage.status().timeJumpResets(), 1u);
   diagnostic_updater::DiagnosticStatusWrapper status;
-  stage.diagnose(status);
+  stage.status().diagnose(status);
   bool reported = false;
   for (const auto& entry : status.values) {
     reported |= entry.key == "tracker resets (time jumped back)" && entry.value == "1";
@@ -169,7 +220,7 @@ TEST_F(StairGeometryStageTest, AJumpBackInTimeResetsTheTracker) {
 
 // A legged robot's base_link pitches as it walks: gravity comes from odom (level), so the
 // treads stay level in the world though base_link is tilted 4 degrees.
-TEST_F(StairGeometryStageTest, GravityFromTheGravityFrameNotTheTiltedTargetFrame) {
+TEST_F(FramePoseSourceTest, GravityFromTheGravityFrameNotTheTiltedTargetFrame) {
   const Scene scene;  // rendered in the level frame, which is odom here
   const Eigen::Isometry3d odom_from_base(
       Eigen::AngleAxisd(4.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()));
@@ -180,12 +231,13 @@ TEST_F(StairGeometryStageTest, GravityFromTheGravityFrameNotTheTiltedTargetFrame
   tf->setTransform(transform(odom_from_base, "odom", "base_link"), "test", true);
   const Eigen::Vector3d up_in_base = odom_from_base.linear().transpose() * Eigen::Vector3d::UnitZ();
   for (const bool from_odom : {true, false}) {
-    StairGeometryParams params;
+    StairFrameParams frames;
+    if (!from_odom) frames.gravity_frame.clear();
+    stairnet::StairPerceptionParams params;
     params.track = false;
-    if (!from_odom) params.gravity_frame.clear();
-    StairGeometryStage stage(params, tf);
+    Chain stage(tf, frames, params);
     StairModel model;
-    stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), cameraHeader(100.0),
+    stage.process(scene.detection, scene.rendered.depth, scene.intrinsics, cameraHeader(100.0),
                   model, nullptr, nullptr);
     EXPECT_EQ(model.header.frame_id, "base_link");
     if (from_odom) {
@@ -205,7 +257,7 @@ TEST_F(StairGeometryStageTest, GravityFromTheGravityFrameNotTheTiltedTargetFrame
   }
 }
 
-TEST_F(StairGeometryStageTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
+TEST_F(FramePoseSourceTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
   // The stair stands at odom's origin; the robot walks towards it (and a little sideways), its
   // camera fixed on base_link. Each frame is rendered from the camera's pose in odom.
   const stairnet::test::TestStair stair;
@@ -216,7 +268,7 @@ TEST_F(StairGeometryStageTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
   auto tf = std::make_shared<tf2_ros::Buffer>();
   tf->setTransform(transform(base_from_camera, "base_link", "camera_color_optical_frame"), "test",
                    true);
-  StairGeometryStage stage(StairGeometryParams(), tf);
+  Chain stage(tf);
 
   std::set<std::uint32_t> ids;
   int tracked_frames = 0;
@@ -234,8 +286,8 @@ TEST_F(StairGeometryStageTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
     stairnet::Detection detection;
     stairnet::test::buildTestClouds(rendered, intrinsics, 1, detection.clouds);
     StairModel model, tracked;
-    ASSERT_TRUE(
-        stage.process(detection, intrinsics, intrinsics.size(), header, model, nullptr, &tracked));
+    ASSERT_TRUE(stage.process(detection, rendered.depth, intrinsics, header, model, nullptr,
+                              &tracked));
     ASSERT_TRUE(model.detected) << "frame " << frame;
     EXPECT_EQ(model.header.frame_id, "base_link");
     // Per frame in base_link: the first nosing is as far ahead as the robot is from it.
@@ -257,9 +309,9 @@ TEST_F(StairGeometryStageTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
   EXPECT_NE(*ids.begin(), 0u);
 }
 
-TEST_F(StairGeometryStageTest, GravityFromTheImuWithoutTf) {
+TEST_F(FramePoseSourceTest, GravityFromTheImuWithoutTf) {
   const Scene scene;
-  StairGeometryStage stage(StairGeometryParams(), nullptr);
+  Chain stage(nullptr);
   // A resting accelerometer reads "up" (against gravity), here in the optical frame.
   auto imu = boost::make_shared<sensor_msgs::Imu>();
   imu->header = cameraHeader(100.0);
@@ -268,9 +320,9 @@ TEST_F(StairGeometryStageTest, GravityFromTheImuWithoutTf) {
   imu->linear_acceleration.x = up_in_camera.x();
   imu->linear_acceleration.y = up_in_camera.y();
   imu->linear_acceleration.z = up_in_camera.z();
-  stage.imuCallback(imu);
+  stage.poses().imuCallback(imu);
   StairModel model;
-  stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), cameraHeader(100.05),
+  stage.process(scene.detection, scene.rendered.depth, scene.intrinsics, cameraHeader(100.05),
                 model, nullptr, nullptr);
   EXPECT_EQ(model.header.frame_id, "camera_color_optical_frame");
   EXPECT_TRUE(model.gravity_aligned);
@@ -282,55 +334,41 @@ TEST_F(StairGeometryStageTest, GravityFromTheImuWithoutTf) {
   EXPECT_GT((q * Eigen::Vector3d::UnitZ()).dot(up_in_camera.normalized()), std::cos(0.01));
 }
 
-TEST_F(StairGeometryStageTest, CameraFrameWithAWarningWithoutGravity) {
+TEST_F(FramePoseSourceTest, CameraFrameWithAWarningWithoutGravity) {
   const Scene scene;
-  StairGeometryStage stage(StairGeometryParams(), nullptr);
+  Chain stage(nullptr);
   StairModel model;
-  stage.process(scene.detection, scene.intrinsics, scene.intrinsics.size(), cameraHeader(100.0),
+  stage.process(scene.detection, scene.rendered.depth, scene.intrinsics, cameraHeader(100.0),
                 model, nullptr, nullptr);
   EXPECT_EQ(model.header.frame_id, "camera_color_optical_frame");
   EXPECT_FALSE(model.gravity_aligned);
   diagnostic_updater::DiagnosticStatusWrapper status;
-  stage.diagnose(status);
+  stage.status().diagnose(status);
   EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::WARN);
   EXPECT_NE(status.message.find("no gravity"), std::string::npos) << status.message;
 }
 
-TEST_F(StairGeometryStageTest, NoStairDeletesTheMarkers) {
-  stairnet::StairEstimate nothing;
-  visualization_msgs::MarkerArray markers;
-  appendGeometryMarkers(nothing, cameraHeader(1.0), 0, false, markers);
-  ASSERT_EQ(markers.markers.size(), 3u);
-  for (const auto& marker : markers.markers) {
-    EXPECT_EQ(marker.action, visualization_msgs::Marker::DELETE);
-  }
-  StairModel model;
-  fillGeometryFields(nothing, model);
-  EXPECT_TRUE(std::isnan(model.mean_rise));
-  EXPECT_EQ(model.step_count, 0u);
-  EXPECT_TRUE(model.steps.empty());
-}
-
-// The stage on a ray-cast stair: footholds per frame in base_link and tracked in odom, on the
+// The chain on a ray-cast stair: footholds per frame in base_link and tracked in odom, on the
 // true treads; margins too large for the treads flag every step and warn naming the parameters;
 // an invalid change is refused.
-TEST_F(StairGeometryStageTest, FootholdsPerFrameAndTrackedAndBadMargins) {
+TEST_F(FramePoseSourceTest, FootholdsPerFrameAndTrackedAndBadMargins) {
   const Scene scene;
   const stairnet::test::TestStair& stair = scene.stair;
   const stairnet::PinholeIntrinsics& k = scene.intrinsics;
   const stairnet::Detection& detection = scene.detection;
+  const cv::Mat& depth = scene.rendered.depth;
   auto tf = std::make_shared<tf2_ros::Buffer>();
   const Eigen::Isometry3d odom_from_base(Eigen::Translation3d(1.0, 2.0, 0.0));
   tf->setTransform(transform(scene.base_from_camera, "base_link", "camera_color_optical_frame"),
                    "test", true);
   tf->setTransform(transform(odom_from_base, "odom", "base_link"), "test", true);
-  StairGeometryStage stage(StairGeometryParams(), tf);
+  Chain stage(tf);
 
   std_msgs::Header camera = cameraHeader(100.0);
   StairModel model, tracked;
   for (int frame = 0; frame < 3; ++frame) {
     camera.stamp = ros::Time(100.0 + 0.1 * frame);
-    ASSERT_TRUE(stage.process(detection, k, k.size(), camera, model, nullptr, &tracked));
+    ASSERT_TRUE(stage.process(detection, depth, k, camera, model, nullptr, &tracked));
   }
   ASSERT_EQ(model.steps.size(), static_cast<std::size_t>(stair.steps));
   ASSERT_TRUE(tracked.detected);
@@ -352,42 +390,35 @@ TEST_F(StairGeometryStageTest, FootholdsPerFrameAndTrackedAndBadMargins) {
   EXPECT_NEAR(tracked_first.foothold.points[0].x, 1.0 + 0.04, 0.02);
   EXPECT_NEAR(tracked_first.foothold.points[0].y, 2.0 - 0.45, 0.02);
 
-  visualization_msgs::MarkerArray markers;
-  stage.appendFootholdMarkers(markers);
-  std::set<std::string> namespaces;
-  for (const visualization_msgs::Marker& marker : markers.markers) {
-    namespaces.insert(marker.ns);
-    EXPECT_EQ(marker.action, visualization_msgs::Marker::ADD) << marker.ns << " " << marker.id;
-    EXPECT_EQ(marker.header.stamp, camera.stamp);
-    EXPECT_EQ(marker.header.frame_id, marker.ns == "footholds" ? "base_link" : "odom");
-  }
-  EXPECT_EQ(namespaces, (std::set<std::string>{"footholds", "tracked_footholds"}));
-
   // Invalid margins are refused, naming the parameter; the previous ones stay.
   stairnet::FootholdParams negative;
   negative.side_margin = -0.05;
-  EXPECT_EQ(stage.setFootholdParams(negative),
+  EXPECT_EQ(footholdParamsProblem(negative),
             "~foothold_side_margin must be a finite value >= 0 (got -0.05)");
+  EXPECT_FALSE(stage.perception().setFootholdParams(negative));
   stairnet::FootholdParams not_a_number;
   not_a_number.sigma_k = std::nan("");
-  EXPECT_NE(stage.setFootholdParams(not_a_number).find("~foothold_sigma_k"), std::string::npos);
-  EXPECT_EQ(stage.params().footholds.side_margin, stairnet::FootholdParams().side_margin);
+  EXPECT_NE(footholdParamsProblem(not_a_number).find("~foothold_sigma_k"), std::string::npos);
+  EXPECT_FALSE(stage.perception().setFootholdParams(not_a_number));
+  EXPECT_EQ(stage.perception().params().footholds.side_margin,
+            stairnet::FootholdParams().side_margin);
 
   // Margins deeper than every tread (the 1.2 m landing too): every step flagged, a WARN naming
   // the parameters.
   stairnet::FootholdParams deep;
   deep.front_margin = 0.8;
   deep.back_margin = 0.6;
-  EXPECT_EQ(stage.setFootholdParams(deep), "");
+  EXPECT_EQ(footholdParamsProblem(deep), "");
+  EXPECT_TRUE(stage.perception().setFootholdParams(deep));
   camera.stamp = ros::Time(100.3);
-  stage.process(detection, k, k.size(), camera, model, nullptr, &tracked);
+  stage.process(detection, depth, k, camera, model, nullptr, &tracked);
   ASSERT_FALSE(model.steps.empty());
   for (const StairStep& step : model.steps) {
     EXPECT_NE(step.foothold_status, StairStep::FOOTHOLD_OK);
     EXPECT_TRUE(step.foothold.points.empty());
   }
   diagnostic_updater::DiagnosticStatusWrapper status;
-  stage.diagnose(status);
+  stage.status().diagnose(status);
   EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::WARN);
   EXPECT_NE(status.message.find("~foothold_front_margin"), std::string::npos) << status.message;
   EXPECT_NE(status.message.find("~foothold_back_margin"), std::string::npos) << status.message;
