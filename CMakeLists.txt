@@ -33,7 +33,7 @@ if(NOT STAIRNET_CORE_ONLY)
   set(STAIRNET_CATKIN_COMPONENTS
     roscpp nodelet message_filters image_transport cv_bridge sensor_msgs geometry_msgs std_msgs
     visualization_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure tf2 tf2_ros tf2_eigen
-    tf2_geometry_msgs pcl_ros pcl_conversions rosbag roslib message_generation)
+    rosbag roslib message_generation)
   find_package(catkin REQUIRED COMPONENTS ${STAIRNET_CATKIN_COMPONENTS})
 
   add_message_files(DIRECTORY msg)

@@ -27,9 +27,6 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
-  <depend>tf2_geometry_msgs</depend>
-  <depend>pcl_ros</depend>
-  <depend>pcl_conversions</depend>
   <depend>rosbag</depend>
   <depend>roslib</depend>
   <depend>libopencv-dev</depend>
@@ -40,6 +37,8 @@
   <exec_depend>message_runtime</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <!-- test/nodelet/cloud_message_test.cpp compares the cloud layout with PCL's. -->
+  <test_depend>pcl_conversions</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -41,6 +41,7 @@
 #include "stairnet/surface_cloud.hpp"
 #include "stairnet/synth/frame_generator.hpp"
 
+#include "demo_model.hpp"
 #include "generated_stair_frames.hpp"
 
 namespace stairnet {
@@ -198,11 +199,6 @@ void BM_SurfaceExtraction_Ours_TruthMask(benchmark::State& state) {
 }
 BENCHMARK(BM_SurfaceExtraction_Ours_TruthMask)->Unit(benchmark::kMillisecond);
 
-std::string demoModelPath() {
-  const char* path = std::getenv("STAIRNET_DEMO_MODEL");
-  return path && *path ? path : STAIRNET_SOURCE_DIR "/models/stairnet_v3_demo.onnx";
-}
-
 // The demo model's segmentation for every scene (one forward pass each, outside the timing).
 struct ModelSegmentations {
   std::vector<NetworkOutputs> outputs;
@@ -216,7 +212,7 @@ const ModelSegmentations& demoModelSegmentations() {
     ModelSegmentations r;
     try {
       PipelineConfig config;
-      config.model.path = demoModelPath();
+      config.model.path = bench::demoModelPath();
       Pipeline pipeline(config);
       r.input_size = pipeline.modelInfo().input_size;
       Detection detection;

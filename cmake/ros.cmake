@@ -66,10 +66,12 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB STAIRNET_NODELET_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/test/nodelet/*.cpp)
   if(STAIRNET_NODELET_TEST_SOURCES AND TARGET stairnet_nodelet)
+    # Only the cloud layout test needs pcl_conversions (a test dependency).
+    find_package(pcl_conversions REQUIRED)
     catkin_add_gtest(stairnet_nodelet_tests ${STAIRNET_NODELET_TEST_SOURCES})
     target_link_libraries(stairnet_nodelet_tests stairnet_nodelet gtest_main)
     target_include_directories(stairnet_nodelet_tests PRIVATE
-      ${CMAKE_CURRENT_SOURCE_DIR}/test/common)
+      ${CMAKE_CURRENT_SOURCE_DIR}/test/common ${pcl_conversions_INCLUDE_DIRS})
     target_compile_definitions(stairnet_nodelet_tests PRIVATE
       STAIRNET_TEST_DATA_DIR="${STAIRNET_TEST_DATA_DIR}"
       STAIRNET_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -32,8 +32,8 @@ PACKAGES=(
   # ROS 1 (Debian's own packages)
   ros-core-dev libnodelet-dev libnodeletlib-dev libnodeletlib-tools python3-nodelet
   libmessage-filters-dev libimage-transport-dev image-transport-tools libcv-bridge-dev
-  libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev libtf2-sensor-msgs-dev
-  libpcl-ros-dev libpcl-conversions-dev libvisualization-msgs-dev librosbag-dev
+  libtf2-ros-dev libtf2-eigen-dev libtf2-sensor-msgs-dev
+  libvisualization-msgs-dev librosbag-dev
   python3-rosbag python3-rostest python3-roslaunch python3-rosmaster rviz
   # message modules for the Python rostest nodes and the demo summary
   python3-sensor-msgs python3-std-srvs python3-geometry-msgs python3-visualization-msgs
@@ -44,8 +44,8 @@ PACKAGES=(
   libdiagnostic-updater-dev
   # the core library
   libopencv-dev libpcl-dev libeigen3-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # tests and benchmarks (pcl_conversions: the cloud layout test)
+  libpcl-conversions-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
   # training, export and evaluation
   python3-torch python3-onnx python3-opencv python3-numpy python3-tqdm python3-matplotlib
   python3-pytest python3-yaml

@@ -109,7 +109,9 @@ struct FrameResult {
   // The clouds to publish: the stair's surface points when the filter ran, else the masks'.
   bool clouds_filtered = false;
   SurfaceClouds filtered_clouds;
-  const SurfaceClouds& clouds() const { return clouds_filtered ? filtered_clouds : detection.clouds; }
+  const SurfaceClouds& clouds() const {
+    return clouds_filtered ? filtered_clouds : detection.clouds;
+  }
 
   // In the fixed frame.
   TrackingState tracking = TrackingState::kOff;

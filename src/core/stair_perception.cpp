@@ -155,7 +155,8 @@ void StairPerception::processFrame(const FrameInput& frame, const cv::Size& imag
 
   estimateStair(frame, image_size, pose);
   r.detected = r.detected || r.stair.detected;
-  if (r.stair.detected) r.confidence = std::max(r.confidence, static_cast<float>(r.stair.confidence));
+  if (r.stair.detected)
+    r.confidence = std::max(r.confidence, static_cast<float>(r.stair.confidence));
   track(pose);
 }
 
@@ -227,7 +228,8 @@ void StairPerception::track(const FramePose& pose) {
   const Eigen::Vector3d robot = fixed_from_target.translation();
   r.track_id = tracker_.update(transformEstimate(r.stair, fixed_from_target), pose.time, robot);
   r.has_tracked_stair = tracker_.tracked(r.tracked_stair, robot);
-  if (r.has_tracked_stair) computeFootholds(r.tracked_stair, params_.footholds, r.tracked_footholds);
+  if (r.has_tracked_stair)
+    computeFootholds(r.tracked_stair, params_.footholds, r.tracked_footholds);
   r.tracking = TrackingState::kTracked;
   r.timings.tracking_ms = watch.lap();
 }

@@ -74,8 +74,8 @@ FrameGeometry FramePoseSource::lookup(const std_msgs::Header& camera_header) con
           geometry.tf_problem = fallback + "tf has no frame " + gravity_frame;
         } else {
           try {
-            const geometry_msgs::TransformStamped g = lookupWithin(
-                *tf_, target, gravity_frame, camera_header.stamp, params_.tf_timeout);
+            const geometry_msgs::TransformStamped g =
+                lookupWithin(*tf_, target, gravity_frame, camera_header.stamp, params_.tf_timeout);
             geometry.pose.gravity = -(tf2::transformToEigen(g).linear() * Eigen::Vector3d::UnitZ());
           } catch (const tf2::TransformException& error) {
             geometry.tf_problem =
@@ -98,10 +98,10 @@ FrameGeometry FramePoseSource::lookup(const std_msgs::Header& camera_header) con
       Eigen::Matrix3d camera_from_imu = Eigen::Matrix3d::Identity();
       if (tf_ && imu_gravity_.frame() != camera_header.frame_id) {
         try {
-          camera_from_imu = tf2::transformToEigen(tf_->lookupTransform(camera_header.frame_id,
-                                                                       imu_gravity_.frame(),
-                                                                       ros::Time(0)))
-                                .linear();
+          camera_from_imu =
+              tf2::transformToEigen(
+                  tf_->lookupTransform(camera_header.frame_id, imu_gravity_.frame(), ros::Time(0)))
+                  .linear();
         } catch (const tf2::TransformException&) {
         }
       }
@@ -112,8 +112,8 @@ FrameGeometry FramePoseSource::lookup(const std_msgs::Header& camera_header) con
   // The tracker works in the fixed frame: only with tf (IMU gravity has no odometry).
   if (track_ && geometry.source == GravitySource::kTf) {
     try {
-      geometry.pose.fixed_from_target = tf2::transformToEigen(lookupWithin(
-          *tf_, params_.fixed_frame, target, camera_header.stamp, params_.tf_timeout));
+      geometry.pose.fixed_from_target = tf2::transformToEigen(
+          lookupWithin(*tf_, params_.fixed_frame, target, camera_header.stamp, params_.tf_timeout));
     } catch (const tf2::TransformException& error) {
       geometry.tracking_problem =
           "no tf " + params_.fixed_frame + " <- " + target + ": " + error.what();

@@ -60,11 +60,10 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   const stairnet::FrameResult& result = perception_->process(input, geometry.pose);
   if (frame.depth && !result.depth_valid) {
     const stairnet::CloudParams& cloud = perception_->params().post.cloud;
-    const std::string text = depth_topic_ + ": no valid depth in [" +
-                             std::to_string(cloud.min_depth) + ", " +
-                             std::to_string(cloud.max_depth) + "] m (frame " +
-                             stampText(frame.header.stamp) +
-                             "): riser/tread clouds are empty, lines have no 3D endpoints";
+    const std::string text =
+        depth_topic_ + ": no valid depth in [" + std::to_string(cloud.min_depth) + ", " +
+        std::to_string(cloud.max_depth) + "] m (frame " + stampText(frame.header.stamp) +
+        "): riser/tread clouds are empty, lines have no 3D endpoints";
     statistics_.problem(stairnet::NodeStatistics::Problem::kDepth, text);
     NODELET_WARN_THROTTLE(2.0, "%s", text.c_str());
   }
@@ -127,8 +126,8 @@ void StairNetNodelet::buildMarkers(const std_msgs::Header& camera_header,
     appendFootholdMarkers(result.footholds, stair_header, "footholds", *messages.footholds);
     // Once there was a tracked stair, its footholds are deleted where they were drawn.
     if (!tracked_foothold_header_.frame_id.empty()) {
-      appendFootholdMarkers(result.tracked_footholds, tracked_foothold_header_,
-                            "tracked_footholds", *messages.footholds);
+      appendFootholdMarkers(result.tracked_footholds, tracked_foothold_header_, "tracked_footholds",
+                            *messages.footholds);
     }
   }
 }

@@ -40,8 +40,8 @@ void StairModelStatus::record(const std_msgs::Header& camera_header, const Frame
   }
   source_ = geometry.source;
   tf_problem_ = geometry.tf_problem;
-  tracking_problem_ = result.tracking == stairnet::TrackingState::kOff ? std::string()
-                                                                        : geometry.tracking_problem;
+  tracking_problem_ =
+      result.tracking == stairnet::TrackingState::kOff ? std::string() : geometry.tracking_problem;
   if (result.tracking == stairnet::TrackingState::kTracked) track_id_ = result.track_id;
   foothold_problem_ = footholdProblem(result, perception.params().footholds);
   depth_problem_ = result.depth_surface_problem;

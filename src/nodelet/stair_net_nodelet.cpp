@@ -24,9 +24,7 @@
 #include "stairnet_ros/stair_model_parameters.hpp"
 
 namespace stairnet_ros {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 void StairNetNodelet::processingProblem(const std::string& text) {
   statistics_.problem(stairnet::NodeStatistics::Problem::kProcessing, text);

@@ -32,8 +32,8 @@ struct SceneFrame {
   }
   const synth::StairShape& shape() const { return scene.frame.geometry.shape; }
   int visibleSteps() const {
-    return static_cast<int>(synth::visibleSteps(scene.frame, StairModelParams().min_surface_pixels)
-                                .size());
+    return static_cast<int>(
+        synth::visibleSteps(scene.frame, StairModelParams().min_surface_pixels).size());
   }
   bool ascending() const {
     return scene.frame.geometry.direction == synth::StairDirection::kAscending;
@@ -171,8 +171,8 @@ TEST(StairPerception, LineEndpointsAreBackProjectedIntoTheTargetFrame) {
   input.depth = cv::Mat(120, 160, CV_32FC1, cv::Scalar(1.5f));
   input.depth_intrinsics = k;
   FramePose pose;
-  pose.target_from_camera = Eigen::Translation3d(1.0, 2.0, 3.0) *
-                            Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitZ());
+  pose.target_from_camera =
+      Eigen::Translation3d(1.0, 2.0, 3.0) * Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitZ());
   StairPerceptionParams params;
   params.stair_model = false;
   StairPerception perception(params);

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "stairnet_ros/stair_model_parameters.hpp"
 #include "stairnet_ros/stair_model_message.hpp"
+#include "stairnet_ros/stair_model_parameters.hpp"
 
 namespace stairnet_ros {
 namespace {

@@ -286,8 +286,8 @@ TEST_F(FramePoseSourceTest, TrackedStairKeepsItsIdWhileTheRobotWalksUp) {
     stairnet::Detection detection;
     stairnet::test::buildTestClouds(rendered, intrinsics, 1, detection.clouds);
     StairModel model, tracked;
-    ASSERT_TRUE(stage.process(detection, rendered.depth, intrinsics, header, model, nullptr,
-                              &tracked));
+    ASSERT_TRUE(
+        stage.process(detection, rendered.depth, intrinsics, header, model, nullptr, &tracked));
     ASSERT_TRUE(model.detected) << "frame " << frame;
     EXPECT_EQ(model.header.frame_id, "base_link");
     // Per frame in base_link: the first nosing is as far ahead as the robot is from it.
@@ -338,8 +338,8 @@ TEST_F(FramePoseSourceTest, CameraFrameWithAWarningWithoutGravity) {
   const Scene scene;
   Chain stage(nullptr);
   StairModel model;
-  stage.process(scene.detection, scene.rendered.depth, scene.intrinsics, cameraHeader(100.0),
-                model, nullptr, nullptr);
+  stage.process(scene.detection, scene.rendered.depth, scene.intrinsics, cameraHeader(100.0), model,
+                nullptr, nullptr);
   EXPECT_EQ(model.header.frame_id, "camera_color_optical_frame");
   EXPECT_FALSE(model.gravity_aligned);
   diagnostic_updater::DiagnosticStatusWrapper status;

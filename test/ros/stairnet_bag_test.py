@@ -350,7 +350,7 @@ class StairNetBagTest(unittest.TestCase):
                   sum(1 for n in steps if n > 0), len(steps), steps, len(rises), sorted(ids),
                   ["%.3f" % r for r in rises]))
         # One id per stair is the tracker's job on consistent detections (asserted on exact
-        # ray-cast stairs in test/nodelet/stair_geometry_stage_test.cpp); here it would measure
+        # ray-cast stairs in test/nodelet/frame_pose_source_test.cpp); here it would measure
         # the model: the early demo model's detections are noisy enough (a run of 0.36 m
         # instead of 0.22 m) that a frame may start a second track.
 

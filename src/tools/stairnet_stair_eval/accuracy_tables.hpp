@@ -21,8 +21,7 @@ void printRows(const std::string& title, const std::vector<FrameResult>& frames,
 bool checkTargets(const Row& row, bool network);
 
 // `"name": [rows]` and a comma unless `last`.
-void writeJson(std::ostream& out, const std::string& name, const std::vector<Row>& rows,
-               bool last);
+void writeJson(std::ostream& out, const std::string& name, const std::vector<Row>& rows, bool last);
 
 }  // namespace eval
 }  // namespace stairnet

@@ -112,8 +112,7 @@ void dumpNetworkViews(const synth::SyntheticFrame& frame, const Detection& detec
   cv::addWeighted(frame.bgr, 0.5, overlay, 0.5, 0.0, overlay);
   for (const StairLine& line : detection.lines) {
     cv::line(overlay, line.start, line.end,
-             line.type == LineType::kConvex ? cv::Scalar(255, 255, 0) : cv::Scalar(0, 255, 255),
-             2);
+             line.type == LineType::kConvex ? cv::Scalar(255, 255, 0) : cv::Scalar(0, 255, 255), 2);
   }
   cv::imwrite("/tmp/stair_eval_network.png", overlay);
   cv::Mat depth_view;

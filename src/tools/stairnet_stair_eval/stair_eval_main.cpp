@@ -167,8 +167,8 @@ class StairEvaluation {
     ModelOptions model;
     model.path = options.model;
     model.device = options.device;
-    network_ = std::make_unique<StairPerception>(
-        model, perceptionParams(options, options.surface_source));
+    network_ =
+        std::make_unique<StairPerception>(model, perceptionParams(options, options.surface_source));
   }
 
   void scene(int index) {
@@ -344,11 +344,11 @@ int StairEvaluation::report() {
   std::array<std::vector<eval::Row>, 3> source_rows;
   if (network_) source_rows = eval::printSourceTables(sources_);
   const eval::NonStairResults non_stair =
-      options_.only >= 0 ? eval::NonStairResults()
-                         : eval::evaluateNonStairScenes(
-                               options_.seed, options_.non_stair, options_.single_steps,
-                               options_.top_edge, network_ ? network_->pipeline() : nullptr,
-                               source_fusions_);
+      options_.only >= 0
+          ? eval::NonStairResults()
+          : eval::evaluateNonStairScenes(
+                options_.seed, options_.non_stair, options_.single_steps, options_.top_edge,
+                network_ ? network_->pipeline() : nullptr, source_fusions_);
   eval::printNonStairResults(non_stair);
   if (!options_.json.empty()) writeJsonReport(gt_rows, net_rows, source_rows, non_stair);
   return pass ? 0 : 2;
