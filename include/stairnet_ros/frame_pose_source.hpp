@@ -59,6 +59,11 @@ class FramePoseSource {
   FrameGeometry lookup(const std_msgs::Header& camera_header) const;
 
  private:
+  // Up from the IMU when its reading is fresh (geometry.source becomes kImu).
+  void gravityFromImu(const std_msgs::Header& camera_header, FrameGeometry& geometry) const;
+  // fixed_from_target from tf, or the tracking problem.
+  void fixedFrameFromTf(const std_msgs::Header& camera_header, FrameGeometry& geometry) const;
+
   StairFrameParams params_;
   std::shared_ptr<tf2_ros::Buffer> tf_;
   bool track_;

@@ -117,6 +117,9 @@ class StairNetNodelet : public nodelet::Nodelet {
   void processFrame(const InputFrame& frame);
   // The messages of one processed frame (null: not subscribed, or not made in this mode).
   struct FrameMessages;
+  void warnNoValidDepth(const InputFrame& frame);
+  void buildClouds(const std_msgs::Header& camera_header, const stairnet::FrameResult& result,
+                   FrameMessages& messages);
   void buildMarkers(const std_msgs::Header& camera_header, const FrameGeometry& geometry,
                     const stairnet::FrameResult& result, FrameMessages& messages);
   void buildImages(const InputFrame& frame, const stairnet::FrameResult& result,

@@ -90,38 +90,47 @@ FrameGeometry FramePoseSource::lookup(const std_msgs::Header& camera_header) con
   } else {
     geometry.tf_problem = "tf disabled";
   }
-  if (geometry.source == GravitySource::kNone) {
-    std::lock_guard<std::mutex> lock(imu_mutex_);
-    if (imu_gravity_.freshAt(geometry.pose.time, params_.imu_max_age)) {
-      // The accelerometer reads the reaction to gravity: up. Its frame's rotation to the camera
-      // from tf when there is one, else the D435i's IMU frames share the optical orientation.
-      Eigen::Matrix3d camera_from_imu = Eigen::Matrix3d::Identity();
-      if (tf_ && imu_gravity_.frame() != camera_header.frame_id) {
-        try {
-          camera_from_imu =
-              tf2::transformToEigen(
-                  tf_->lookupTransform(camera_header.frame_id, imu_gravity_.frame(), ros::Time(0)))
-                  .linear();
-        } catch (const tf2::TransformException&) {
-        }
-      }
-      geometry.pose.gravity = -(camera_from_imu * imu_gravity_.acceleration()).normalized();
-      geometry.source = GravitySource::kImu;
-    }
-  }
+  if (geometry.source == GravitySource::kNone) gravityFromImu(camera_header, geometry);
   // The tracker works in the fixed frame: only with tf (IMU gravity has no odometry).
-  if (track_ && geometry.source == GravitySource::kTf) {
-    try {
-      geometry.pose.fixed_from_target = tf2::transformToEigen(
-          lookupWithin(*tf_, params_.fixed_frame, target, camera_header.stamp, params_.tf_timeout));
-    } catch (const tf2::TransformException& error) {
-      geometry.tracking_problem =
-          "no tf " + params_.fixed_frame + " <- " + target + ": " + error.what();
-    }
-  } else if (track_) {
-    geometry.tracking_problem = "tracking needs tf " + params_.fixed_frame + " <- " + target;
-  }
+  if (track_) fixedFrameFromTf(camera_header, geometry);
   return geometry;
+}
+
+void FramePoseSource::gravityFromImu(const std_msgs::Header& camera_header,
+                                     FrameGeometry& geometry) const {
+  std::lock_guard<std::mutex> lock(imu_mutex_);
+  if (imu_gravity_.freshAt(geometry.pose.time, params_.imu_max_age)) {
+    // The accelerometer reads the reaction to gravity: up. Its frame's rotation to the camera
+    // from tf when there is one, else the D435i's IMU frames share the optical orientation.
+    Eigen::Matrix3d camera_from_imu = Eigen::Matrix3d::Identity();
+    if (tf_ && imu_gravity_.frame() != camera_header.frame_id) {
+      try {
+        camera_from_imu =
+            tf2::transformToEigen(
+                tf_->lookupTransform(camera_header.frame_id, imu_gravity_.frame(), ros::Time(0)))
+                .linear();
+      } catch (const tf2::TransformException&) {
+      }
+    }
+    geometry.pose.gravity = -(camera_from_imu * imu_gravity_.acceleration()).normalized();
+    geometry.source = GravitySource::kImu;
+  }
+}
+
+void FramePoseSource::fixedFrameFromTf(const std_msgs::Header& camera_header,
+                                       FrameGeometry& geometry) const {
+  const std::string& target = params_.target_frame;
+  if (geometry.source != GravitySource::kTf) {
+    geometry.tracking_problem = "tracking needs tf " + params_.fixed_frame + " <- " + target;
+    return;
+  }
+  try {
+    geometry.pose.fixed_from_target = tf2::transformToEigen(
+        lookupWithin(*tf_, params_.fixed_frame, target, camera_header.stamp, params_.tf_timeout));
+  } catch (const tf2::TransformException& error) {
+    geometry.tracking_problem =
+        "no tf " + params_.fixed_frame + " <- " + target + ": " + error.what();
+  }
 }
 
 }  // namespace stairnet_ros

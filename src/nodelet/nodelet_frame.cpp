@@ -58,15 +58,7 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   if (poses_ && frame.depth) geometry = poses_->lookup(camera_header);
 
   const stairnet::FrameResult& result = perception_->process(input, geometry.pose);
-  if (frame.depth && !result.depth_valid) {
-    const stairnet::CloudParams& cloud = perception_->params().post.cloud;
-    const std::string text =
-        depth_topic_ + ": no valid depth in [" + std::to_string(cloud.min_depth) + ", " +
-        std::to_string(cloud.max_depth) + "] m (frame " + stampText(frame.header.stamp) +
-        "): riser/tread clouds are empty, lines have no 3D endpoints";
-    statistics_.problem(stairnet::NodeStatistics::Problem::kDepth, text);
-    NODELET_WARN_THROTTLE(2.0, "%s", text.c_str());
-  }
+  if (frame.depth && !result.depth_valid) warnNoValidDepth(frame);
   if (stair_status_ && result.has_stair_model) {
     stair_status_->record(camera_header, geometry, result, *perception_);
   }
@@ -74,14 +66,7 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   FrameMessages messages;
   buildMarkers(camera_header, geometry, result, messages);
   buildImages(frame, result, messages);
-  if (frame.depth && riser_pub_.getNumSubscribers() > 0) {
-    messages.riser_cloud = reusableMessage(riser_message_);
-    toPointCloud2(result.clouds().riser, publish_color_, camera_header, *messages.riser_cloud);
-  }
-  if (frame.depth && tread_pub_.getNumSubscribers() > 0) {
-    messages.tread_cloud = reusableMessage(tread_message_);
-    toPointCloud2(result.clouds().tread, publish_color_, camera_header, *messages.tread_cloud);
-  }
+  if (frame.depth) buildClouds(camera_header, result, messages);
 
   // The stair models last, so that their timings cover everything else.
   const stairnet::StageTimings& network = result.timings.network;
@@ -101,6 +86,28 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   publish(messages);
   statistics_.frameProcessed(messages.model->latency_ms, node_ms + node_clock.lap(),
                              result.detected);
+}
+
+void StairNetNodelet::warnNoValidDepth(const InputFrame& frame) {
+  const stairnet::CloudParams& cloud = perception_->params().post.cloud;
+  const std::string text =
+      depth_topic_ + ": no valid depth in [" + std::to_string(cloud.min_depth) + ", " +
+      std::to_string(cloud.max_depth) + "] m (frame " + stampText(frame.header.stamp) +
+      "): riser/tread clouds are empty, lines have no 3D endpoints";
+  statistics_.problem(stairnet::NodeStatistics::Problem::kDepth, text);
+  NODELET_WARN_THROTTLE(2.0, "%s", text.c_str());
+}
+
+void StairNetNodelet::buildClouds(const std_msgs::Header& camera_header,
+                                  const stairnet::FrameResult& result, FrameMessages& messages) {
+  if (riser_pub_.getNumSubscribers() > 0) {
+    messages.riser_cloud = reusableMessage(riser_message_);
+    toPointCloud2(result.clouds().riser, publish_color_, camera_header, *messages.riser_cloud);
+  }
+  if (tread_pub_.getNumSubscribers() > 0) {
+    messages.tread_cloud = reusableMessage(tread_message_);
+    toPointCloud2(result.clouds().tread, publish_color_, camera_header, *messages.tread_cloud);
+  }
 }
 
 void StairNetNodelet::buildMarkers(const std_msgs::Header& camera_header,
