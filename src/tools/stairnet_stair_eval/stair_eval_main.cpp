@@ -40,6 +40,7 @@ struct Options {
   std::string model;
   std::string device = "cpu";
   std::string json;
+  std::string foothold_csv;  // one row per estimated step, both sources
   int stride = 1;
   bool gt_lines = false;
   bool extend_flight = true;
@@ -60,7 +61,7 @@ void usage() {
          "                           [--stride K] [--gt-lines] [--no-extension] [--no-relabel]\n"
          "                           [--surface-source fused|network|depth] [--non-stair N]\n"
          "                           [--single-steps N] [--top-edge N] [--json OUT]\n"
-         "                           [--verbose]\n"
+         "                           [--foothold-breakdown CSV] [--verbose]\n"
          "  --scenes N   generated scenes (default 200)\n"
          "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
          "  --model F    also evaluate the network's masks and lines (skipped if F is absent)\n"
@@ -72,7 +73,9 @@ void usage() {
          "  --non-stair N     scenes without a stair for the false stairs (make eval: 200)\n"
          "  --single-steps N  single steps and curbs, one-step stairs (make eval: 50)\n"
          "  --top-edge N      descending views from 2-4 m, drop-offs (make eval: 100)\n"
-         "  --json OUT   write the rows as JSON\n";
+         "  --json OUT   write the rows as JSON\n"
+         "  --foothold-breakdown CSV  one row per estimated step at 0.5-3 m: its foothold against\n"
+         "               the true tread (slacks, edge errors and sigmas)\n";
 }
 
 Options parse(int argc, char** argv) {
@@ -93,6 +96,8 @@ Options parse(int argc, char** argv) {
       o.device = value();
     } else if (arg == "--json") {
       o.json = value();
+    } else if (arg == "--foothold-breakdown") {
+      o.foothold_csv = value();
     } else if (arg == "--stride") {
       o.stride = std::stoi(value());
     } else if (arg == "--gt-lines") {
@@ -159,6 +164,11 @@ class StairEvaluation {
       source_fusions_.push_back(
           std::make_unique<StairModelFusion>(perceptionParams(options, source).model));
     }
+    if (!options.foothold_csv.empty()) {
+      foothold_csv_.reset(std::fopen(options.foothold_csv.c_str(), "w"));
+      if (!foothold_csv_) throw std::runtime_error("cannot write " + options.foothold_csv);
+      eval::writeFootholdCsvHeader(foothold_csv_.get());
+    }
     if (options.model.empty()) return;
     if (!fileExists(options.model)) {
       std::printf("model %s not found: skipping the network evaluation\n", options.model.c_str());
@@ -182,7 +192,7 @@ class StairEvaluation {
     input_.depth = frame_.depth_mm;
     input_.depth_intrinsics = intrinsics_;
     groundTruthMasks(index, seed, truth);
-    if (network_) networkMasks(seed, truth);
+    if (network_) networkMasks(index, seed, truth);
   }
 
   int report();
@@ -199,7 +209,7 @@ class StairEvaluation {
     eval::FrameResult result = eval::compare(frame_, truth, r.stair, r.timings.stair_model_ms);
     result.seed = seed;
     gt_results_.push_back(result);
-    gt_footholds_.add(frame_, r.stair);
+    gt_footholds_.add(frame_, r.stair, index, foothold_csv_.get(), "masks");
     if (options_.verbose) {
       std::printf(
           "scene %3d seed %llu %s d %.2f vis %d -> det %d steps %d dir %s rise %.1f run %.1f "
@@ -216,7 +226,7 @@ class StairEvaluation {
 
   // (b) The network, and every surface source from the same network outputs, then with the
   // network blind.
-  void networkMasks(std::uint64_t seed, const Truth& truth) {
+  void networkMasks(int index, std::uint64_t seed, const Truth& truth) {
     const FrameResult& r = network_->process(input_, pose_);
     StairObservation observation;
     observation.clouds = &r.detection.clouds;
@@ -244,7 +254,7 @@ class StairEvaluation {
     filtered_precision_ += frame_precision;
     net.seed = seed;
     net_results_.push_back(net);
-    net_footholds_.add(frame_, r.stair);
+    net_footholds_.add(frame_, r.stair, index, foothold_csv_.get(), "network");
     if (options_.only >= 0) {
       dumpNetworkViews(frame_, r.detection, r.clouds());
       dumpScene(frame_, truth, r.stair, network_->stairModel().networkEstimator());
@@ -283,6 +293,7 @@ class StairEvaluation {
   eval::SourceResults sources_;
   // Footholds per source, at the targets' 0.5-3 m.
   eval::FootholdScorer gt_footholds_, net_footholds_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> foothold_csv_{nullptr, &std::fclose};
   // The network's clouds as the node publishes them: the masks' points, and with ~filter_clouds
   // those on the estimated stair's surfaces.
   eval::CloudPrecision mask_precision_, filtered_precision_;
@@ -340,7 +351,8 @@ int StairEvaluation::report() {
   }
   // Footholds per source; reported, not (yet) part of the exit status.
   eval::reportFootholds({{"ground-truth-masks", &gt_footholds_, 70.0},
-                         {"network", network_ ? &net_footholds_ : nullptr, 50.0}});
+                         {"network", network_ ? &net_footholds_ : nullptr, 50.0}},
+                        true);
   std::array<std::vector<eval::Row>, 3> source_rows;
   if (network_) source_rows = eval::printSourceTables(sources_);
   const eval::NonStairResults non_stair =
