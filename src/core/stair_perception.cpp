@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "stairnet/class_mask.hpp"
+#include "stairnet/geometry/foothold_depth_check.hpp"
 #include "stairnet/stopwatch.hpp"
 
 namespace stairnet {
@@ -199,6 +200,12 @@ void StairPerception::estimateStair(const FrameInput& frame, const cv::Size& ima
   r.timings.stair_model_ms = watch.lap();
 
   computeFootholds(r.stair, params_.footholds, r.footholds);
+  // Each region checked against the measured depth (the tracked stair's have no one image).
+  FootholdDepthView foothold_view;
+  foothold_view.depth = &frame.depth;
+  foothold_view.intrinsics = frame.depth_intrinsics;
+  foothold_view.frame_from_camera = pose.target_from_camera;
+  checkFootholdsAgainstDepth(r.stair, params_.footholds, foothold_view, r.footholds);
   r.footholds_leave_no_region = marginsLeaveNoRegion(r.footholds);
   r.timings.footholds_ms = watch.lap();
 

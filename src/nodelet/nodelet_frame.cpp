@@ -13,6 +13,7 @@
 #include "stairnet_ros/geometry_markers.hpp"
 #include "stairnet_ros/stair_model_message.hpp"
 #include "stairnet_ros/stair_net_nodelet.hpp"
+#include "stairnet_ros/step_label_markers.hpp"
 
 namespace stairnet_ros {
 namespace {
@@ -35,6 +36,7 @@ struct StairNetNodelet::FrameMessages {
   boost::shared_ptr<visualization_msgs::MarkerArray> markers, footholds;
   boost::shared_ptr<sensor_msgs::PointCloud2> riser_cloud, tread_cloud;
   sensor_msgs::ImagePtr debug_image, depth_estimate;
+  bool step_labels = false;  // the 3D stair model ran: ~step_labels from the stair models
 };
 
 void StairNetNodelet::processFrame(const InputFrame& frame) {
@@ -64,6 +66,7 @@ void StairNetNodelet::processFrame(const InputFrame& frame) {
   }
 
   FrameMessages messages;
+  messages.step_labels = result.has_stair_model;
   buildMarkers(camera_header, geometry, result, messages);
   buildImages(frame, result, messages);
   if (frame.depth) buildClouds(camera_header, result, messages);
@@ -182,6 +185,9 @@ void StairNetNodelet::publish(const FrameMessages& messages) {
   }
   if (messages.markers) markers_pub_.publish(messages.markers);
   if (messages.footholds) footholds_pub_.publish(messages.footholds);
+  if (messages.step_labels) {
+    publishStepLabels(step_labels_pub_, *messages.model, messages.tracked.get());
+  }
   if (messages.riser_cloud) riser_pub_.publish(messages.riser_cloud);
   if (messages.tread_cloud) tread_pub_.publish(messages.tread_cloud);
   if (messages.debug_image) debug_pub_.publish(messages.debug_image);

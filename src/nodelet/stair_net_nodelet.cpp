@@ -59,6 +59,7 @@ StairNetNodelet::~StairNetNodelet() {
   tracked_pub_.shutdown();
   markers_pub_.shutdown();
   footholds_pub_.shutdown();
+  step_labels_pub_.shutdown();
   riser_pub_.shutdown();
   tread_pub_.shutdown();
   debug_pub_.shutdown();
@@ -174,6 +175,8 @@ void StairNetNodelet::advertiseOutputs() {
   if (poses_) {
     footholds_pub_ = private_nh.advertise<visualization_msgs::MarkerArray>("footholds", 5, connect,
                                                                            connect, alive_);
+    step_labels_pub_ = private_nh.advertise<visualization_msgs::MarkerArray>(
+        "step_labels", 5, connect, connect, alive_);
   }
   if (poses_ && perception_params_.track) {
     tracked_pub_ =
@@ -189,7 +192,8 @@ bool StairNetNodelet::anyOutputSubscribed() const {
   return model_pub_.getNumSubscribers() > 0 || tracked_pub_.getNumSubscribers() > 0 ||
          markers_pub_.getNumSubscribers() > 0 || footholds_pub_.getNumSubscribers() > 0 ||
          riser_pub_.getNumSubscribers() > 0 || tread_pub_.getNumSubscribers() > 0 ||
-         debug_pub_.getNumSubscribers() > 0 || depth_estimate_pub_.getNumSubscribers() > 0;
+         debug_pub_.getNumSubscribers() > 0 || depth_estimate_pub_.getNumSubscribers() > 0 ||
+         step_labels_pub_.getNumSubscribers() > 0;
 }
 
 void StairNetNodelet::connectCb() {

@@ -209,7 +209,7 @@ class StairEvaluation {
     eval::FrameResult result = eval::compare(frame_, truth, r.stair, r.timings.stair_model_ms);
     result.seed = seed;
     gt_results_.push_back(result);
-    gt_footholds_.add(frame_, r.stair, index, foothold_csv_.get(), "masks");
+    gt_footholds_.add(frame_, intrinsics_, r.stair, index, foothold_csv_.get(), "masks");
     if (options_.verbose) {
       std::printf(
           "scene %3d seed %llu %s d %.2f vis %d -> det %d steps %d dir %s rise %.1f run %.1f "
@@ -254,7 +254,7 @@ class StairEvaluation {
     filtered_precision_ += frame_precision;
     net.seed = seed;
     net_results_.push_back(net);
-    net_footholds_.add(frame_, r.stair, index, foothold_csv_.get(), "network");
+    net_footholds_.add(frame_, intrinsics_, r.stair, index, foothold_csv_.get(), "network");
     if (options_.only >= 0) {
       dumpNetworkViews(frame_, r.detection, r.clouds());
       dumpScene(frame_, truth, r.stair, network_->stairModel().networkEstimator());
