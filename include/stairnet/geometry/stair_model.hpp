@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -11,7 +12,6 @@
 #include "stairnet/geometry/flight_extension.hpp"
 #include "stairnet/geometry/orientation_relabel.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
-#include "stairnet/geometry/strip_edges.hpp"
 #include "stairnet/geometry/surface_segmentation.hpp"
 #include "stairnet/geometry/surface_source.hpp"
 #include "stairnet/stair_line.hpp"
@@ -129,10 +129,15 @@ struct StairModelDebug {
 };
 
 // Per-step surfaces -> stair model, in the observation's target frame. One estimator per
-// thread; buffers are kept between frames.
+// thread; buffers are kept between frames. The passes are described in docs/stair_model.md.
 class StairModelEstimator {
  public:
   explicit StairModelEstimator(StairModelParams params = {});
+  ~StairModelEstimator();
+  StairModelEstimator(const StairModelEstimator& other);
+  StairModelEstimator& operator=(const StairModelEstimator& other);
+  StairModelEstimator(StairModelEstimator&& other) noexcept;
+  StairModelEstimator& operator=(StairModelEstimator&& other) noexcept;
 
   const StairModelParams& params() const { return params_; }
   void setParams(const StairModelParams& params);
@@ -143,41 +148,19 @@ class StairModelEstimator {
 
   const StairModelDebug& debug() const { return debug_; }
   // The last frame's points (target frame) and the fragments' point indices (debugging, tests).
-  const SurfacePoints& points(SurfaceClass surface) const {
-    return surface == kTread ? tread_points_ : riser_points_;
-  }
-  const SurfaceSegmenter& segmenter(SurfaceClass surface) const {
-    return surface == kTread ? tread_segmenter_ : riser_segmenter_;
-  }
+  const SurfacePoints& points(SurfaceClass surface) const;
+  const SurfaceSegmenter& segmenter(SurfaceClass surface) const;
 
  private:
-  struct Impl;
+  // The passes' buffers and helpers, kept between frames (src/core/geometry/stair_model/).
+  struct State;
+  void run(const StairObservation& observation, StairEstimate& estimate);
+  void loadObservation(const StairObservation& observation);
+  void buildModel(const StairObservation& observation, StairEstimate& estimate);
+
   StairModelParams params_;
   StairModelDebug debug_;
-  SurfacePoints tread_points_;
-  SurfacePoints riser_points_;
-  SurfaceSegmenter tread_segmenter_;
-  SurfaceSegmenter riser_segmenter_;
-  RobustPlaneFitter fitter_;
-  FlightExtender extender_;
-  OrientationRelabeler relabeler_;
-  // Per-frame scratch (kept so that warm frames do not reallocate).
-  std::vector<float> along_;
-  std::vector<float> lateral_;
-  std::vector<float> edge_values_;
-  std::vector<std::uint8_t> on_border_;
-  std::vector<std::uint8_t> on_plane_;
-  std::vector<ImageLine> split_lines_;  // the frame's convex lines in depth-image pixels
-  StripEdgeEstimator strip_edges_;
-  std::vector<double> bin_x_;
-  std::vector<double> bin_y_;
-  std::vector<double> slopes_;
-  std::vector<double> pair_slopes_;
-  std::vector<int> merged_indices_;
-  struct FragmentCentre {
-    double along, height, weight;
-  };
-  std::vector<FragmentCentre> sign_fragments_;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace stairnet
