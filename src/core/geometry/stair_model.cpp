@@ -49,7 +49,9 @@ StairModelEstimator::StairModelEstimator(StairModelParams params)
 StairModelEstimator::~StairModelEstimator() = default;
 
 StairModelEstimator::StairModelEstimator(const StairModelEstimator& other)
-    : params_(other.params_), debug_(other.debug_), state_(std::make_unique<State>(*other.state_)) {}
+    : params_(other.params_),
+      debug_(other.debug_),
+      state_(std::make_unique<State>(*other.state_)) {}
 
 StairModelEstimator& StairModelEstimator::operator=(const StairModelEstimator& other) {
   if (this != &other) {
@@ -113,9 +115,8 @@ void StairModelEstimator::loadObservation(const StairObservation& observation) {
   stair_passes::loadPoints(clouds.riser, clouds.riser_pixels, observation.intrinsics,
                            observation.target_from_camera, "riser", s.risers.points);
   if (params_.relabel_by_depth && observation.depth != nullptr && observation.gravity_aligned) {
-    s.relabeler.relabel(*observation.depth, observation.intrinsics,
-                        observation.target_from_camera, s.frame.up, s.treads.points,
-                        s.risers.points);
+    s.relabeler.relabel(*observation.depth, observation.intrinsics, observation.target_from_camera,
+                        s.frame.up, s.treads.points, s.risers.points);
   }
   stair_passes::convexSplitLines(params_, observation, s.split_lines);
 }
@@ -136,12 +137,10 @@ void StairModelEstimator::run(const StairObservation& observation, StairEstimate
 
 // Passes 3-9: the climbing axis, the measured surfaces, the steps, the flight and its
 // measurement, then the flight's extension along the depth.
-void StairModelEstimator::buildModel(const StairObservation& observation,
-                                     StairEstimate& estimate) {
+void StairModelEstimator::buildModel(const StairObservation& observation, StairEstimate& estimate) {
   State& s = *state_;
-  const stair_passes::ClimbingAxis climb =
-      s.axis_finder.find(params_, s.frame, observation.target_from_camera, s.treads,
-                         debug_.treads, debug_.risers);
+  const stair_passes::ClimbingAxis climb = s.axis_finder.find(
+      params_, s.frame, observation.target_from_camera, s.treads, debug_.treads, debug_.risers);
   const stair_passes::Axes& axes = climb.axes;
   s.measurer.measure(params_, s.frame, observation.intrinsics, axes, s.treads, debug_.treads,
                      kTread, s.surfaces.treads);

@@ -47,7 +47,8 @@ TEST(PlaneFit, LeastSquaresThroughFourPointsOfAHorizontalPlane) {
   // n.p + d = 0 at z = 2, whichever way the normal points.
   EXPECT_NEAR(fit.plane.offset, -2.0 * fit.plane.normal.z(), 1e-9);
   EXPECT_TRUE(fit.centroid.isApprox(Eigen::Vector3d(0.5, 0.5, 2.0), 1e-9));
-  EXPECT_NEAR(fit.residual_rms, 0.0, 1e-9);
+  // The square root of the smallest eigenvalue: rounding leaves a few nanometres.
+  EXPECT_NEAR(fit.residual_rms, 0.0, 1e-7);
   EXPECT_EQ(fit.inlier_count, 4);
   EXPECT_EQ(fit.point_count, 4);
 }
@@ -161,8 +162,8 @@ TEST(PlaneFit, NormalPriorTiltAndAcceptance) {
   EXPECT_NEAR(riser.tilt(ten_above_horizontal), 10.0 * kDegree, 1e-9);
   EXPECT_NEAR(riser.tilt(Eigen::Vector3d::UnitY()), 0.0, 1e-12);
   EXPECT_TRUE(riser.accepts(ten_above_horizontal));
-  EXPECT_FALSE(upPrior(NormalPrior::Kind::kPerpendicular, 5.0, false)
-                   .accepts(ten_above_horizontal));
+  EXPECT_FALSE(
+      upPrior(NormalPrior::Kind::kPerpendicular, 5.0, false).accepts(ten_above_horizontal));
 
   const NormalPrior none;
   EXPECT_DOUBLE_EQ(none.tilt(Eigen::Vector3d::UnitX()), 0.0);

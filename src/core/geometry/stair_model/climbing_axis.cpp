@@ -60,8 +60,8 @@ double weightedMedian(std::vector<std::pair<double, double>>& weighted) {
 void ClimbingAxisFinder::addEdgeSlopes(const FrameGeometry& frame, const SurfaceLayer& treads,
                                        const SurfaceFragment& f, const Axes& axes) {
   const Reprojection& r = reprojection_;
-  reproject(frame, treads.points, treads.segmenter.indicesOf(f), f.count, f.fit.plane, axes,
-            kTread, kMaxAxisPoints, false, reprojection_);
+  reproject(frame, treads.points, treads.segmenter.indicesOf(f), f.count, f.fit.plane, axes, kTread,
+            kMaxAxisPoints, false, reprojection_);
   // (reproject thins large treads; per-bin extremes need only a few points per bin.)
   if (r.lateral.size() < 50) return;
   edge_values_.assign(r.lateral.begin(), r.lateral.end());
@@ -162,8 +162,7 @@ ClimbingAxis ClimbingAxisFinder::find(const StairModelParams& params, const Fram
                                           riser_fragments, axis_from_risers);
   if (!axis_from_risers) axis = refineFromTreadEdges(frame, treads, tread_fragments, axis);
   ClimbingAxis result;
-  result.sign =
-      climbSign(params, frame, axis, axis_from_risers, tread_fragments, riser_fragments);
+  result.sign = climbSign(params, frame, axis, axis_from_risers, tread_fragments, riser_fragments);
   result.axes = axesFrom(result.sign < 0 ? -axis : axis, frame.up);
   return result;
 }

@@ -12,10 +12,8 @@ constexpr double kNarrowEndShare = 0.25;
 
 // Points of a step's surfaces.
 int support(const StepBuild& step, const MeasuredSurfaces& surfaces) {
-  return (step.tread >= 0 ? surfaces.treads[static_cast<std::size_t>(step.tread)].point_count
-                          : 0) +
-         (step.riser >= 0 ? surfaces.risers[static_cast<std::size_t>(step.riser)].point_count
-                          : 0);
+  return (step.tread >= 0 ? surfaces.treads[static_cast<std::size_t>(step.tread)].point_count : 0) +
+         (step.riser >= 0 ? surfaces.risers[static_cast<std::size_t>(step.riser)].point_count : 0);
 }
 
 bool linked(const StairModelParams& params, const StepBuild& a, const StepBuild& b) {

@@ -104,9 +104,9 @@ Pairing pairRisersWithTreads(const StairModelParams& params, const MeasuredSurfa
   for (std::size_t t = 0; t < treads.size(); ++t) {
     const int r = pairing.riser_of_tread[t];
     if (r >= 0 && treads[t].low_edge.valid) {
-      pairing.front_is_nosing[t] = std::abs(treads[t].low_edge.value -
-                                            risers[static_cast<std::size_t>(r)].position) <=
-                                   tolerance;
+      pairing.front_is_nosing[t] =
+          std::abs(treads[t].low_edge.value - risers[static_cast<std::size_t>(r)].position) <=
+          tolerance;
     }
   }
   return pairing;

@@ -60,8 +60,7 @@ NormalPrior priorFor(const StairModelParams& params, const FrameGeometry& frame,
   NormalPrior prior;
   prior.direction = frame.up;
   prior.constrained = params.constrain_normals;
-  prior.kind =
-      surface == kTread ? NormalPrior::Kind::kParallel : NormalPrior::Kind::kPerpendicular;
+  prior.kind = surface == kTread ? NormalPrior::Kind::kParallel : NormalPrior::Kind::kPerpendicular;
   prior.max_angle_rad =
       (surface == kTread ? params.max_tread_tilt_deg : params.max_riser_tilt_deg) * kDegree;
   return prior;

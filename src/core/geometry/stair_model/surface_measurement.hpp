@@ -56,8 +56,8 @@ class SurfaceMeasurer {
 
  private:
   Surface measureOne(const FrameGeometry& frame, double focal, const SurfacePoints& points,
-                     const int* indices, int count, const PlaneFitResult& fit,
-                     SurfaceClass surface, const Axes& axes);
+                     const int* indices, int count, const PlaneFitResult& fit, SurfaceClass surface,
+                     const Axes& axes);
   void edgesOf(const std::vector<float>& values, Edge& lower, Edge& upper);
   bool refineAlongEdges(Surface& s);
 
