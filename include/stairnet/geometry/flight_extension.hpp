@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "stairnet/camera_intrinsics.hpp"
+#include "stairnet/geometry/depth_patch_support.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
 
 namespace stairnet {
@@ -52,7 +53,7 @@ class FlightExtender {
   int extend(const FlightExtensionInput& input, StairEstimate& estimate);
 
   const FlightExtensionParams& params() const { return params_; }
-  void setParams(const FlightExtensionParams& params) { params_ = params; }
+  void setParams(const FlightExtensionParams& params);
 
  private:
   // The flight's shape and where it is seen from, for one frame (stair frame).
@@ -64,54 +65,35 @@ class FlightExtender {
     double y_low = 0.0, y_high = 0.0, y_min = 0.0, y_max = 0.0;
     Eigen::Isometry3d camera_from_stair = Eigen::Isometry3d::Identity();
   };
+  using Support = DepthPatchSupport::Support;
+  using Edges = DepthPatchSupport::Edges;
+  // A predicted step as the depth shows it: where it is, whether its tread and riser are
+  // supported, and the measured positions' uncertainties (NaN: predicted).
+  struct Candidate {
+    double nosing_x = 0.0, height = 0.0;
+    bool tread = false, riser = false;
+    Support tread_support, riser_support;
+    double height_stddev = kNotEstimated, nosing_stddev = kNotEstimated;
+  };
   // Adds steps one rise and run at a time (climb +1: up the stair, -1: down) to the back or the
   // front of estimate.steps while the depth shows them; returns how many.
   int extendEnd(const FlightExtensionInput& input, const Flight& flight, double climb, bool at_back,
                 StairEstimate& estimate);
-  // Rays whose measured point lies on a predicted surface patch, of those that reach it
-  // (not stopped in front of it by an occluder).
-  struct Support {
-    int candidates = 0;
-    int on_plane = 0;
-    // On-plane points that also lie on a surface meeting the patch at an edge.
-    int ambiguous = 0;
-  };
+  // Whether a sample of the predicted nosing projects into the image.
+  bool nosingInView(const FlightExtensionInput& input, const Flight& flight, double nosing_x,
+                    double height) const;
+  bool refinePrediction(const Flight& flight, double min_points, double& nosing_x,
+                        double& height);
+  void measureCandidate(const Flight& flight, double min_points, Candidate& candidate);
+  bool treadShowsNosing(const Flight& flight, const Candidate& candidate) const;
+  StairStepEstimate stepOf(const Flight& flight, const Candidate& candidate,
+                           const StairStepEstimate& joined, StairEstimate& estimate) const;
   // The pixels reaching the horizontal band z = height, x in (x_min, x_max), across the flight.
   Support bandSupport(double height, double x_min, double x_max, const Flight& flight) const;
-  // The depth pixels of the predicted step's image box as rays (stair frame) into rays_.
-  void sampleRays(const FlightExtensionInput& input, const Eigen::Isometry3d& camera_from_stair,
-                  double nosing_x, double height, double rise, double run, double riser_offset,
-                  double y_low, double y_high);
-  // The planes of the perpendicular surfaces that meet a patch at its two edges (x of risers for
-  // a tread, z of treads for a riser); NaN: none. Points on them are no evidence.
-  struct Edges {
-    double low = kNotEstimated, high = kNotEstimated;
-    // Points this close to a plane (metres, or closer than their depth noise) lie on it.
-    double band = 0.0;
-  };
-  // The rays' support of a planar patch (see the definition); treadSupport and riserSupport are
-  // its two orientations.
-  template <int kNormal, int kAlong>
-  Support patchSupport(double position, double facing, double along_min, double along_max,
-                       double y_min, double y_max, double separation, const Edges& edges,
-                       std::vector<float>* positions, std::vector<float>* along_hits) const;
-  // A horizontal patch at `height` (x, y within the limits), the surface one `separation` lower
-  // its alternative; the on-plane points' heights go to `heights`, their x on the plane to
-  // `fronts`.
-  Support treadSupport(double height, double x_min, double x_max, double y_min, double y_max,
-                       double separation, const Edges& risers, std::vector<float>* heights,
-                       std::vector<float>* fronts) const;
-  // A vertical patch at x = `position` facing downstairs, the surface one `separation` farther
-  // its alternative; the on-plane points' x go to `positions`.
-  Support riserSupport(double position, double z_min, double z_max, double y_min, double y_max,
-                       double separation, const Edges& treads, std::vector<float>* positions) const;
 
   FlightExtensionParams params_;
-  // Per predicted step: its image box's depth pixels as rays from the camera in the stair
-  // frame, the camera there, and the pixels each sample stands for.
-  std::vector<Eigen::Vector3f> rays_;
-  Eigen::Vector3f camera_ = Eigen::Vector3f::Zero();
-  double point_weight_ = 1.0;
+  // Per predicted step: its image box's depth pixels as rays from the camera in the stair frame.
+  DepthPatchSupport patches_;
   std::vector<float> tread_heights_;
   std::vector<float> tread_fronts_;
   std::vector<float> riser_positions_;

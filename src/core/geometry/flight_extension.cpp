@@ -17,8 +17,6 @@ constexpr double kMaxSamples = 8000.0;
 constexpr double kEndMargin = 0.03;
 constexpr double kLateralMargin = 0.01;
 constexpr double kMinWidth = 0.1;
-// A surface is seen only from its front: the camera at least this far in front of its plane.
-constexpr double kMinViewDistance = 0.03;
 // The floor and landing tests of a tread seen without its riser: the band this many runs deep
 // in front of its nosing, or behind its back edge (from this far off the edge, metres), lies on
 // its plane in this share of the band's pixels (at least this many).
@@ -72,284 +70,211 @@ bool projects(const PinholeIntrinsics& k, const Eigen::Vector3d& camera_point) {
 
 }  // namespace
 
-FlightExtender::FlightExtender(FlightExtensionParams params) : params_(params) {}
+FlightExtender::FlightExtender(FlightExtensionParams params) : params_(params) {
+  patches_.setMinSeparationTolerances(params_.min_separation_tolerances);
+}
 
-// The patch: coordinate kNormal = position, inside (along_min, along_max) along kAlong and
-// (y_min, y_max) sideways, seen from the side `facing` (+1: the camera's coordinate kNormal is
-// larger). Its alternative surface lies `separation` farther along kNormal.
-template <int kNormal, int kAlong>
-FlightExtender::Support FlightExtender::patchSupport(double position, double facing,
-                                                     double along_min, double along_max,
-                                                     double y_min, double y_max, double separation,
-                                                     const Edges& edges,
-                                                     std::vector<float>* positions,
-                                                     std::vector<float>* along_hits) const {
-  Support support;
-  if (!(facing * (camera_[kNormal] - position) > kMinViewDistance)) return support;
-  const auto plane = static_cast<float>(position);
-  const auto side = static_cast<float>(facing);
-  const auto along_lo = static_cast<float>(along_min), along_hi = static_cast<float>(along_max);
-  const auto y_lo = static_cast<float>(y_min), y_hi = static_cast<float>(y_max);
-  const auto apart = static_cast<float>(separation / params_.min_separation_tolerances);
-  for (const Eigen::Vector3f& ray : rays_) {
-    // Towards the plane from the camera's side.
-    if (!(side * ray[kNormal] < 0.0f)) continue;
-    // The ray meets the plane at t (in units of the ray; 1 = the measured point).
-    const float t = (plane - camera_[kNormal]) / ray[kNormal];
-    const float along = camera_[kAlong] + t * ray[kAlong];
-    const float y = camera_.y() + t * ray.y();
-    if (!(along > along_lo && along < along_hi && y > y_lo && y < y_hi)) continue;
-    const float range2 = ray.squaredNorm();
-    const float range = std::sqrt(range2);
-    const auto tolerance = static_cast<float>(planeTolerance(range2));
-    const float residual = (t - 1.0f) * range;
-    // In front of the plane: an occluder (the step above hides a tread's back), no evidence.
-    // Where the alternative (the tread one rise lower, the riser one run farther: separation /
-    // |cos| along the ray) lies within the depth noise, the pixel cannot tell them apart.
-    if (residual > tolerance || apart * range < tolerance * std::abs(ray[kNormal])) continue;
-    ++support.candidates;
-    if (residual >= -tolerance) {
-      ++support.on_plane;
-      // A point within the depth noise of a plane meeting the patch at an edge lies on both
-      // (the floor in front of a riser meets it at its bottom).
-      const float point_along = camera_[kAlong] + ray[kAlong];
-      const float noise =
-          std::max(static_cast<float>(edges.band), tolerance * std::abs(ray[kAlong]) / range);
-      support.ambiguous += std::abs(point_along - static_cast<float>(edges.low)) <= noise ||
-                           std::abs(point_along - static_cast<float>(edges.high)) <= noise;
-      if (positions != nullptr) positions->push_back(camera_[kNormal] + ray[kNormal]);
-      if (along_hits != nullptr) along_hits->push_back(along);
+void FlightExtender::setParams(const FlightExtensionParams& params) {
+  params_ = params;
+  patches_.setMinSeparationTolerances(params_.min_separation_tolerances);
+}
+
+
+DepthPatchSupport::Support FlightExtender::bandSupport(double height, double x_min,
+                                                       double x_max, const Flight& flight) const {
+  return patches_.treadSupport(height, x_min, x_max, flight.y_min, flight.y_max, flight.rise,
+                               Edges(), nullptr, nullptr);
+}
+
+bool FlightExtender::nosingInView(const FlightExtensionInput& input, const Flight& flight,
+                                  double nosing_x, double height) const {
+  for (int s = 0; s < kNosingSamples; ++s) {
+    const double y = flight.y_low + s / (kNosingSamples - 1.0) * (flight.y_high - flight.y_low);
+    if (projects(input.intrinsics,
+                 flight.camera_from_stair * Eigen::Vector3d(nosing_x, y, height))) {
+      return true;
     }
   }
-  return support;
+  return false;
 }
 
-FlightExtender::Support FlightExtender::treadSupport(double height, double x_min, double x_max,
-                                                     double y_min, double y_max, double separation,
-                                                     const Edges& risers,
-                                                     std::vector<float>* heights,
-                                                     std::vector<float>* fronts) const {
-  // Seen from above.
-  return patchSupport<2, 0>(height, 1.0, x_min, x_max, y_min, y_max, separation, risers, heights,
-                            fronts);
-}
-
-FlightExtender::Support FlightExtender::riserSupport(double position, double z_min, double z_max,
-                                                     double y_min, double y_max, double separation,
-                                                     const Edges& treads,
-                                                     std::vector<float>* positions) const {
-  // Seen from its downstairs side.
-  return patchSupport<0, 2>(position, -1.0, z_min, z_max, y_min, y_max, separation, treads,
-                            positions, nullptr);
-}
-
-void FlightExtender::sampleRays(const FlightExtensionInput& input,
-                                const Eigen::Isometry3d& camera_from_stair, double nosing_x,
-                                double height, double rise, double run, double riser_offset,
-                                double y_low, double y_high) {
-  rays_.clear();
-  point_weight_ = 1.0;
-  const PinholeIntrinsics& k = input.intrinsics;
-  const cv::Mat& depth = *input.depth;
-  // The image box of the predicted tread and riser (corners in front of the camera).
-  double u_min = k.width, u_max = -1.0, v_min = k.height, v_max = -1.0;
-  // The refinement may move the nosing by up to kSearchRuns; the floor and landing bands lie
-  // beyond that.
-  const double reach = (kBand + kSearchRuns) * run;
-  for (const double x : {nosing_x - reach, nosing_x + riser_offset, nosing_x + run + reach}) {
-    for (const double z : {height, height - rise}) {
-      for (const double y : {y_low, y_high}) {
-        const Eigen::Vector3d p = camera_from_stair * Eigen::Vector3d(x, y, z);
-        if (!(p.z() > 0.05)) continue;
-        const double u = k.fx * p.x() / p.z() + k.cx;
-        const double v = k.fy * p.y() / p.z() + k.cy;
-        u_min = std::min(u_min, u);
-        u_max = std::max(u_max, u);
-        v_min = std::min(v_min, v);
-        v_max = std::max(v_max, v);
-      }
-    }
+// The prediction carries the flight's errors (a rise off by 1 cm is 5 cm after five steps):
+// first move it to what the depth shows. The tread's height is its points' median and its
+// nosing where they begin (rays in front of a nosing pass the plane and meet the step below);
+// the riser's position is its points' median. False without enough points for either: no step.
+bool FlightExtender::refinePrediction(const Flight& flight, double min_points, double& nosing_x,
+                                      double& height) {
+  const double rise = flight.rise, run = flight.run;
+  tread_heights_.clear();
+  tread_fronts_.clear();
+  const Support wide_tread = patches_.treadSupport(
+      height, nosing_x - kSearchRuns * run, nosing_x + (1.0 - kEndMargin) * run, flight.y_min,
+      flight.y_max, rise, Edges(), &tread_heights_, &tread_fronts_);
+  if (wide_tread.on_plane >= min_points) {
+    height = medianOf(tread_heights_);
+    nosing_x = quantileOf(tread_fronts_, kFrontQuantile);
   }
-  const int col_begin = std::max(0, static_cast<int>(std::floor(u_min)));
-  const int col_end =
-      std::min(std::min(k.width, depth.cols), static_cast<int>(std::ceil(u_max)) + 1);
-  const int row_begin = std::max(0, static_cast<int>(std::floor(v_min)));
-  const int row_end =
-      std::min(std::min(k.height, depth.rows), static_cast<int>(std::ceil(v_max)) + 1);
-  if (col_end <= col_begin || row_end <= row_begin) return;
-  const double area = static_cast<double>(col_end - col_begin) * (row_end - row_begin);
-  const int grid = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / kMaxSamples))));
-  point_weight_ = static_cast<double>(grid) * grid;
-  const Eigen::Isometry3d stair_from_camera = camera_from_stair.inverse();
-  const Eigen::Matrix3f rotation = stair_from_camera.linear().cast<float>();
-  const auto inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
-  const auto cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
-  for (int v = row_begin; v < row_end; v += grid) {
-    for (int u = col_begin; u < col_end; u += grid) {
-      const float z = depthMetres(depth, u, v);
-      if (std::isnan(z)) continue;
-      // The camera is the ray's origin: the ray is the point relative to it, rotated.
-      const Eigen::Vector3f camera_point((static_cast<float>(u) - cx) * inv_fx * z,
-                                         (static_cast<float>(v) - cy) * inv_fy * z, z);
-      rays_.push_back(rotation * camera_point);
-    }
+  riser_positions_.clear();
+  const Support near_riser = patches_.riserSupport(
+      nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
+      height - kEndMargin * rise, flight.y_min, flight.y_max, run, Edges{height - rise, height},
+      &riser_positions_);
+  if (near_riser.on_plane >= min_points) {
+    nosing_x = medianOf(riser_positions_) - flight.riser_offset;
+  }
+  // The final patches lie within these: without enough points here there is no step.
+  return wide_tread.on_plane >= min_points || near_riser.on_plane >= min_points;
+}
+
+// The final patches' support, their on-plane points into tread_heights_ / riser_positions_.
+void FlightExtender::measureCandidate(const Flight& flight, double min_points,
+                                      Candidate& candidate) {
+  const double rise = flight.rise, run = flight.run;
+  const double nosing_x = candidate.nosing_x, height = candidate.height;
+  const Eigen::Vector3f& camera = patches_.camera();
+  tread_heights_.clear();
+  riser_positions_.clear();
+  // The surfaces meeting the tread at its edges are its own riser and the next one up, the
+  // riser's the tread below and its own: alternatives only where they face the camera
+  // (risers downstairs, treads up).
+  const auto facing = [](bool seen, double value) { return seen ? value : kNotEstimated; };
+  const double riser_x = nosing_x + flight.riser_offset;
+  // Points within a sixth of the run (rise) of those planes, or their depth noise, could be
+  // either surface's.
+  const double band_x = kEdgeBand * run, band_z = kEdgeBand * rise;
+  const Edges riser_planes{facing(camera.x() < riser_x, riser_x),
+                           facing(camera.x() < riser_x + run, riser_x + run), band_x};
+  const Edges tread_planes{facing(camera.z() > height - rise, height - rise),
+                           facing(camera.z() > height, height), band_z};
+  candidate.tread_support = patches_.treadSupport(
+      height, nosing_x + kEndMargin * run, nosing_x + (1.0 - kEndMargin) * run, flight.y_min,
+      flight.y_max, rise, riser_planes, &tread_heights_, nullptr);
+  candidate.riser_support = patches_.riserSupport(
+      nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
+      height - kEndMargin * rise, flight.y_min, flight.y_max, run, tread_planes,
+      &riser_positions_);
+  // Enough pixels reach the surface, most of those end on it, and most of those could not
+  // lie on the surfaces meeting it at its edges instead (a "riser" below the floor is only
+  // the floor's points at the corner).
+  const double min_share = params_.min_on_plane_share;
+  const auto supported = [&](const Support& s) {
+    return s.on_plane >= min_points && s.on_plane >= min_share * s.candidates &&
+           s.ambiguous <= kMaxAmbiguousShare * s.on_plane;
+  };
+  candidate.tread = supported(candidate.tread_support);
+  candidate.riser = supported(candidate.riser_support);
+  if (candidate.tread) {
+    candidate.height = medianOf(tread_heights_);
+    candidate.height_stddev = medianStddev(tread_heights_, candidate.height);
+  }
+  if (candidate.riser) {
+    const double position = medianOf(riser_positions_);
+    candidate.nosing_stddev = medianStddev(riser_positions_, position);
+    candidate.nosing_x = position - flight.riser_offset;
   }
 }
 
-FlightExtender::Support FlightExtender::bandSupport(double height, double x_min, double x_max,
-                                                    const Flight& flight) const {
-  return treadSupport(height, x_min, x_max, flight.y_min, flight.y_max, flight.rise, Edges(),
-                      nullptr, nullptr);
+// A tread seen without its riser is a step only where the depth shows its nosing: in front of
+// it the rays pass the plane and meet the step below (the floor goes on, and where that band is
+// out of view nothing shows a nosing); and a landing goes on behind its back edge, where a real
+// tread ends at the next riser up.
+bool FlightExtender::treadShowsNosing(const Flight& flight, const Candidate& candidate) const {
+  const double run = flight.run;
+  const Support front = bandSupport(candidate.height, candidate.nosing_x - kBand * run,
+                                    candidate.nosing_x - kBandGap, flight);
+  const Support behind = bandSupport(candidate.height, candidate.nosing_x + run + kBandGap,
+                                     candidate.nosing_x + (1.0 + kBand) * run, flight);
+  const double weight = patches_.pointWeight();
+  const auto seen = [&](const Support& band) {
+    return band.candidates * weight >= kMinBandPixels;
+  };
+  const auto continues = [&](const Support& band) {
+    return band.on_plane >= kBandContinuesShare * band.candidates;
+  };
+  return seen(front) && !continues(front) && !(seen(behind) && continues(behind));
+}
+
+// The new step: its outline (the nosing as measured, or predicted to a band; the sides as the
+// joined step's; the back unknown until a step above joins) and the planes it was seen on.
+StairStepEstimate FlightExtender::stepOf(const Flight& flight, const Candidate& candidate,
+                                         const StairStepEstimate& joined,
+                                         StairEstimate& estimate) const {
+  const double weight = patches_.pointWeight();
+  StairStepEstimate step;
+  step.height = candidate.height;
+  step.nosing_x = candidate.nosing_x;
+  const Eigen::Vector3d up = estimate.up();
+  const Eigen::Vector3d downstairs = -estimate.climbDirection();
+  step.nosing_start =
+      estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_low, step.height);
+  step.nosing_end = estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_high, step.height);
+  step.nosing_stddev =
+      std::hypot(finiteOr(candidate.nosing_stddev, kEdgeBand * flight.run), kMinStddev);
+  step.start_side_stddev = joined.start_side_stddev;
+  step.end_side_stddev = joined.end_side_stddev;
+  step.start_side_at_border = joined.start_side_at_border;
+  step.end_side_at_border = joined.end_side_at_border;
+  step.back_at_border = true;
+  if (candidate.tread) {
+    step.has_tread = true;
+    step.tread_plane = Plane{up, -up.dot(step.nosing_start)};
+    step.tread_point_count = static_cast<int>(candidate.tread_support.on_plane * weight);
+    estimate.tread_point_count += step.tread_point_count;
+  }
+  if (candidate.riser) {
+    step.has_riser = true;
+    const Eigen::Vector3d on_riser =
+        estimate.stair_pose *
+        Eigen::Vector3d(step.nosing_x + flight.riser_offset, flight.y_low, step.height);
+    step.riser_plane = Plane{downstairs, -downstairs.dot(on_riser)};
+    step.riser_point_count = static_cast<int>(candidate.riser_support.on_plane * weight);
+    estimate.riser_point_count += step.riser_point_count;
+  }
+  return step;
 }
 
 int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& flight, double climb,
                               bool at_back, StairEstimate& estimate) {
   const double rise = flight.rise, run = flight.run;
-  const double min_share = params_.min_on_plane_share;
   int added = 0;
   bool joined_height_measured = true, joined_nosing_measured = true;
   while (added < params_.max_added_steps) {
     StairStepEstimate& joined = at_back ? estimate.steps.back() : estimate.steps.front();
-    double nosing_x = joined.nosing_x + climb * run;
-    double height = joined.height + climb * rise;
-    int in_view = 0;
-    for (int s = 0; s < kNosingSamples; ++s) {
-      const double y = flight.y_low + s / (kNosingSamples - 1.0) * (flight.y_high - flight.y_low);
-      in_view += projects(input.intrinsics,
-                          flight.camera_from_stair * Eigen::Vector3d(nosing_x, y, height));
-    }
-    if (in_view == 0) break;
-
-    sampleRays(input, flight.camera_from_stair, nosing_x, height, rise, run, flight.riser_offset,
-               flight.y_low, flight.y_high);
-    const double min_points = params_.min_surface_pixels / point_weight_;
-    // The prediction carries the flight's errors (a rise off by 1 cm is 5 cm after five steps):
-    // first move it to what the depth shows. The tread's height is its points' median and its
-    // nosing where they begin (rays in front of a nosing pass the plane and meet the step
-    // below); the riser's position is its points' median.
-    tread_heights_.clear();
-    tread_fronts_.clear();
-    const Support wide_tread =
-        treadSupport(height, nosing_x - kSearchRuns * run, nosing_x + (1.0 - kEndMargin) * run,
-                     flight.y_min, flight.y_max, rise, Edges(), &tread_heights_, &tread_fronts_);
-    if (wide_tread.on_plane >= min_points) {
-      height = medianOf(tread_heights_);
-      nosing_x = quantileOf(tread_fronts_, kFrontQuantile);
-    }
-    riser_positions_.clear();
-    const Support near_riser =
-        riserSupport(nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
-                     height - kEndMargin * rise, flight.y_min, flight.y_max, run,
-                     Edges{height - rise, height}, &riser_positions_);
-    if (near_riser.on_plane >= min_points) {
-      nosing_x = medianOf(riser_positions_) - flight.riser_offset;
-    }
-    // The final patches lie within these: without enough points here there is no step.
-    if (wide_tread.on_plane < min_points && near_riser.on_plane < min_points) break;
-
-    tread_heights_.clear();
-    riser_positions_.clear();
-    // The surfaces meeting the tread at its edges are its own riser and the next one up, the
-    // riser's the tread below and its own: alternatives only where they face the camera
-    // (risers downstairs, treads up).
-    const auto facing = [](bool seen, double value) { return seen ? value : kNotEstimated; };
-    const double riser_x = nosing_x + flight.riser_offset;
-    // Points within a sixth of the run (rise) of those planes, or their depth noise, could be
-    // either surface's.
-    const double band_x = kEdgeBand * run, band_z = kEdgeBand * rise;
-    const Edges riser_planes{facing(camera_.x() < riser_x, riser_x),
-                             facing(camera_.x() < riser_x + run, riser_x + run), band_x};
-    const Edges tread_planes{facing(camera_.z() > height - rise, height - rise),
-                             facing(camera_.z() > height, height), band_z};
-    const Support tread_support =
-        treadSupport(height, nosing_x + kEndMargin * run, nosing_x + (1.0 - kEndMargin) * run,
-                     flight.y_min, flight.y_max, rise, riser_planes, &tread_heights_, nullptr);
-    const Support riser_support =
-        riserSupport(nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
-                     height - kEndMargin * rise, flight.y_min, flight.y_max, run, tread_planes,
-                     &riser_positions_);
-    // Enough pixels reach the surface, most of those end on it, and most of those could not
-    // lie on the surfaces meeting it at its edges instead (a "riser" below the floor is only
-    // the floor's points at the corner).
-    const auto supported = [&](const Support& s) {
-      return s.on_plane >= min_points && s.on_plane >= min_share * s.candidates &&
-             s.ambiguous <= kMaxAmbiguousShare * s.on_plane;
-    };
-    const bool tread = supported(tread_support);
-    const bool riser = supported(riser_support);
-    if (!tread && !riser) break;
-
-    StairStepEstimate step;
-    step.height = height;
-    step.nosing_x = nosing_x;
-    double height_stddev = kNotEstimated, nosing_stddev = kNotEstimated;
-    if (tread) {
-      step.height = medianOf(tread_heights_);
-      height_stddev = medianStddev(tread_heights_, step.height);
-    }
-    if (riser) {
-      const double position = medianOf(riser_positions_);
-      nosing_stddev = medianStddev(riser_positions_, position);
-      step.nosing_x = position - flight.riser_offset;
-    }
-    // A tread seen without its riser is a step only where the depth shows its nosing: in front
-    // of it the rays pass the plane and meet the step below (the floor goes on, and where that
-    // band is out of view nothing shows a nosing); and a landing goes on behind its back edge,
-    // where a real tread ends at the next riser up.
-    if (tread && !riser) {
-      const Support front =
-          bandSupport(step.height, step.nosing_x - kBand * run, step.nosing_x - kBandGap, flight);
-      const Support behind = bandSupport(step.height, step.nosing_x + run + kBandGap,
-                                         step.nosing_x + (1.0 + kBand) * run, flight);
-      const auto seen = [&](const Support& band) {
-        return band.candidates * point_weight_ >= kMinBandPixels;
-      };
-      const auto continues = [&](const Support& band) {
-        return band.on_plane >= kBandContinuesShare * band.candidates;
-      };
-      if (!seen(front) || continues(front) || (seen(behind) && continues(behind))) break;
-    }
-    const Eigen::Vector3d up = estimate.up();
-    const Eigen::Vector3d downstairs = -estimate.climbDirection();
-    step.nosing_start =
-        estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_low, step.height);
-    step.nosing_end =
-        estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_high, step.height);
-    // Its outline: the nosing as measured (or predicted to a band), the sides as the joined
-    // step's, the back unknown until a step above joins.
-    step.nosing_stddev = std::hypot(finiteOr(nosing_stddev, kEdgeBand * run), kMinStddev);
-    step.start_side_stddev = joined.start_side_stddev;
-    step.end_side_stddev = joined.end_side_stddev;
-    step.start_side_at_border = joined.start_side_at_border;
-    step.end_side_at_border = joined.end_side_at_border;
-    step.back_at_border = true;
-    if (tread) {
-      step.has_tread = true;
-      step.tread_plane = Plane{up, -up.dot(step.nosing_start)};
-      step.tread_point_count = static_cast<int>(tread_support.on_plane * point_weight_);
-      estimate.tread_point_count += step.tread_point_count;
-    }
-    if (riser) {
-      step.has_riser = true;
-      const Eigen::Vector3d on_riser =
-          estimate.stair_pose *
-          Eigen::Vector3d(step.nosing_x + flight.riser_offset, flight.y_low, step.height);
-      step.riser_plane = Plane{downstairs, -downstairs.dot(on_riser)};
-      step.riser_point_count = static_cast<int>(riser_support.on_plane * point_weight_);
-      estimate.riser_point_count += step.riser_point_count;
-    }
+    Candidate candidate;
+    candidate.nosing_x = joined.nosing_x + climb * run;
+    candidate.height = joined.height + climb * rise;
+    if (!nosingInView(input, flight, candidate.nosing_x, candidate.height)) break;
+    DepthPatchSupport::StepBox box;
+    box.nosing_x = candidate.nosing_x;
+    box.height = candidate.height;
+    box.rise = rise;
+    box.run = run;
+    box.riser_offset = flight.riser_offset;
+    // The refinement may move the nosing by up to kSearchRuns; the floor and landing bands lie
+    // beyond that.
+    box.reach = (kBand + kSearchRuns) * run;
+    box.y_low = flight.y_low;
+    box.y_high = flight.y_high;
+    patches_.sampleRays(input.intrinsics, *input.depth, flight.camera_from_stair, box,
+                        kMaxSamples);
+    const double min_points = params_.min_surface_pixels / patches_.pointWeight();
+    if (!refinePrediction(flight, min_points, candidate.nosing_x, candidate.height)) break;
+    measureCandidate(flight, min_points, candidate);
+    if (!candidate.tread && !candidate.riser) break;
+    if (candidate.tread && !candidate.riser && !treadShowsNosing(flight, candidate)) break;
+    StairStepEstimate step = stepOf(flight, candidate, joined, estimate);
 
     // The rise and run between the new step and the one it joins, where both were measured (a
     // rise belongs to the upper step of the pair, a run to the lower, as in the estimator).
     StairStepEstimate& upper = climb > 0 ? step : joined;
     StairStepEstimate& lower = climb > 0 ? joined : step;
-    if (tread && joined_height_measured && !std::isfinite(upper.rise)) {
+    if (candidate.tread && joined_height_measured && !std::isfinite(upper.rise)) {
       upper.rise = upper.height - lower.height;
-      upper.rise_stddev = std::hypot(height_stddev, kMinStddev);
+      upper.rise_stddev = std::hypot(candidate.height_stddev, kMinStddev);
     }
-    if (riser && joined_nosing_measured && !std::isfinite(lower.run)) {
+    if (candidate.riser && joined_nosing_measured && !std::isfinite(lower.run)) {
       lower.run = upper.nosing_x - lower.nosing_x;
-      lower.run_stddev = std::hypot(nosing_stddev, kMinStddev);
+      lower.run_stddev = std::hypot(candidate.nosing_stddev, kMinStddev);
       lower.back_stddev = std::hypot(lower.nosing_stddev, lower.run_stddev);
       lower.back_at_border = false;
     }
@@ -358,8 +283,8 @@ int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& f
     } else {
       estimate.steps.insert(estimate.steps.begin(), step);
     }
-    joined_height_measured = tread;
-    joined_nosing_measured = riser;
+    joined_height_measured = candidate.tread;
+    joined_nosing_measured = candidate.riser;
     ++added;
   }
   return added;
@@ -377,7 +302,7 @@ int FlightExtender::extend(const FlightExtensionInput& input, StairEstimate& est
   flight.run = estimate.mean_run;
   const Eigen::Isometry3d stair_from_target = estimate.stair_pose.inverse();
   flight.camera_from_stair = input.target_from_camera.inverse() * estimate.stair_pose;
-  camera_ = (stair_from_target * input.target_from_camera.translation()).cast<float>();
+  patches_.setCamera((stair_from_target * input.target_from_camera.translation()).cast<float>());
 
   // Where the risers stand behind their nosings (the overhang), from the flight's own.
   std::vector<float> offsets;
