@@ -82,8 +82,7 @@ class FlightExtender {
   // Whether a sample of the predicted nosing projects into the image.
   bool nosingInView(const FlightExtensionInput& input, const Flight& flight, double nosing_x,
                     double height) const;
-  bool refinePrediction(const Flight& flight, double min_points, double& nosing_x,
-                        double& height);
+  bool refinePrediction(const Flight& flight, double min_points, double& nosing_x, double& height);
   void measureCandidate(const Flight& flight, double min_points, Candidate& candidate);
   bool treadShowsNosing(const Flight& flight, const Candidate& candidate) const;
   StairStepEstimate stepOf(const Flight& flight, const Candidate& candidate,

@@ -9,60 +9,9 @@
 #include <Eigen/Geometry>
 
 #include "stairnet/geometry/stair_estimate.hpp"
+#include "stairnet/geometry/stair_track.hpp"
 
 namespace stairnet {
-
-// A one-dimensional random-walk Kalman filter: the tracked quantity is constant in the fixed
-// frame but may drift (odometry drift, a wrong early estimate) by process_variance per second.
-struct ScalarKalman {
-  bool initialised = false;
-  double mean = 0.0;
-  double variance = 0.0;
-  int rejected_in_row = 0;
-
-  void reset(double value, double value_variance) {
-    initialised = true;
-    rejected_in_row = 0;
-    mean = value;
-    variance = value_variance;
-  }
-  void predict(double process_variance_per_s, double dt) {
-    if (initialised && dt > 0.0) variance += process_variance_per_s * dt;
-  }
-  // Innovation over its standard deviation (the gate's test value) before the update.
-  double normalisedInnovation(double value, double value_variance) const;
-  // Fuses one measurement; the first initialises the filter.
-  void update(double value, double value_variance);
-  // update() unless the measurement is more than gate_sigmas off; after max_rejections
-  // rejections in a row outlying measurements are fused as if they lay on the gate, so the
-  // filter moves towards them by a bounded step each (the track may have had it wrong).
-  // Returns whether the measurement was fused.
-  bool gatedUpdate(double value, double value_variance, double gate_sigmas, int max_rejections);
-  double stddev() const { return std::sqrt(variance); }
-};
-
-// The same for a point in the horizontal plane, measured one direction at a time (a nosing is
-// sharp along the climbing direction, sideways only when both its ends were seen).
-struct PlanarKalman {
-  bool initialised = false;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-
-  void reset(const Eigen::Vector2d& value, double value_variance) {
-    initialised = true;
-    mean = value;
-    covariance = value_variance * Eigen::Matrix2d::Identity();
-  }
-  void predict(double process_variance_per_s, double dt) {
-    if (initialised && dt > 0.0)
-      covariance += process_variance_per_s * dt * Eigen::Matrix2d::Identity();
-  }
-  // Fuses a measurement of direction . point (direction a unit vector).
-  void updateAlong(const Eigen::Vector2d& direction, double value, double value_variance);
-  double varianceAlong(const Eigen::Vector2d& direction) const {
-    return direction.dot(covariance * direction);
-  }
-};
 
 struct StairTrackerParams {
   // A track is forgotten when no detection was associated with it for this long (seconds).
@@ -131,38 +80,7 @@ class StairTracker {
   }
 
  private:
-  struct StepTrack {
-    ScalarKalman rise, run, width;
-    int hits = 0;
-    int riser_hits = 0;  // detections that saw the riser below its nosing
-  };
-  struct Track {
-    std::uint32_t id = 0;
-    int hits = 0;
-    double created = 0.0;
-    double last_update = 0.0;
-    double last_predict = 0.0;
-    double confidence = 0.0;  // running mean of the associated detections' confidence
-    int ascending_votes = 0;
-    int descending_votes = 0;
-    int position_rejections = 0;  // outlying step-0 positions in a row
-    // The track this one started on top of (same place and climbing direction, lattice not
-    // matching): it takes over that id once confirmed and once the other is no longer seen.
-    std::uint32_t supersedes = 0;
-    bool shape_settled = false;  // shape taken over from the stair it started on
-    PlanarKalman xy;             // lattice step 0's nosing centre, horizontally
-    ScalarKalman z, yaw;         // its height; the climbing direction's yaw
-    ScalarKalman rise, run, width;
-    std::map<int, StepTrack> steps;  // by lattice index
-  };
-  // Lattice fit of a detection to a track: per detected step its lattice index, and how well
-  // the fit holds (worst residual as fractions of run and rise).
-  struct LatticeFit {
-    bool valid = false;
-    std::vector<int> lattice;
-    double run_residual = 0.0;
-    double rise_residual = 0.0;
-  };
+  using Track = StairTrack;
 
   LatticeFit fitLattice(const Track& track, const StairEstimate& detection) const;
   // The confirmed track whose stair the detection lies on (climbing directions within the yaw
@@ -172,10 +90,8 @@ class StairTracker {
   // Track `index`, once confirmed, takes over the id of the track it superseded if that one
   // has not been seen since (and removes it). Returns the track's id.
   std::uint32_t inheritId(std::size_t index);
-  void predict(Track& track, double time) const;
   // Starts a track on the detection; false when the detection is a bad one of a known stair.
   bool start(const StairEstimate& detection, double time);
-  void fuse(Track& track, const StairEstimate& detection, const LatticeFit& fit, double time);
 
   StairTrackerParams params_;
   std::vector<Track> tracks_;

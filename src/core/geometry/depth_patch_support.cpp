@@ -19,11 +19,11 @@ constexpr double kMinViewDistance = 0.03;
 // larger). Its alternative surface lies `separation` farther along kNormal.
 template <int kNormal, int kAlong>
 DepthPatchSupport::Support DepthPatchSupport::patchSupport(double position, double facing,
-                                                     double along_min, double along_max,
-                                                     double y_min, double y_max, double separation,
-                                                     const Edges& edges,
-                                                     std::vector<float>* positions,
-                                                     std::vector<float>* along_hits) const {
+                                                           double along_min, double along_max,
+                                                           double y_min, double y_max,
+                                                           double separation, const Edges& edges,
+                                                           std::vector<float>* positions,
+                                                           std::vector<float>* along_hits) const {
   Support support;
   if (!(facing * (camera_[kNormal] - position) > kMinViewDistance)) return support;
   const auto plane = static_cast<float>(position);
@@ -64,20 +64,20 @@ DepthPatchSupport::Support DepthPatchSupport::patchSupport(double position, doub
   return support;
 }
 
-DepthPatchSupport::Support DepthPatchSupport::treadSupport(double height, double x_min, double x_max,
-                                                     double y_min, double y_max, double separation,
-                                                     const Edges& risers,
-                                                     std::vector<float>* heights,
-                                                     std::vector<float>* fronts) const {
+DepthPatchSupport::Support DepthPatchSupport::treadSupport(double height, double x_min,
+                                                           double x_max, double y_min, double y_max,
+                                                           double separation, const Edges& risers,
+                                                           std::vector<float>* heights,
+                                                           std::vector<float>* fronts) const {
   // Seen from above.
   return patchSupport<2, 0>(height, 1.0, x_min, x_max, y_min, y_max, separation, risers, heights,
                             fronts);
 }
 
-DepthPatchSupport::Support DepthPatchSupport::riserSupport(double position, double z_min, double z_max,
-                                                     double y_min, double y_max, double separation,
-                                                     const Edges& treads,
-                                                     std::vector<float>* positions) const {
+DepthPatchSupport::Support DepthPatchSupport::riserSupport(double position, double z_min,
+                                                           double z_max, double y_min, double y_max,
+                                                           double separation, const Edges& treads,
+                                                           std::vector<float>* positions) const {
   // Seen from its downstairs side.
   return patchSupport<0, 2>(position, -1.0, z_min, z_max, y_min, y_max, separation, treads,
                             positions, nullptr);

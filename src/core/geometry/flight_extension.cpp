@@ -79,9 +79,8 @@ void FlightExtender::setParams(const FlightExtensionParams& params) {
   patches_.setMinSeparationTolerances(params_.min_separation_tolerances);
 }
 
-
-DepthPatchSupport::Support FlightExtender::bandSupport(double height, double x_min,
-                                                       double x_max, const Flight& flight) const {
+DepthPatchSupport::Support FlightExtender::bandSupport(double height, double x_min, double x_max,
+                                                       const Flight& flight) const {
   return patches_.treadSupport(height, x_min, x_max, flight.y_min, flight.y_max, flight.rise,
                                Edges(), nullptr, nullptr);
 }
@@ -115,10 +114,10 @@ bool FlightExtender::refinePrediction(const Flight& flight, double min_points, d
     nosing_x = quantileOf(tread_fronts_, kFrontQuantile);
   }
   riser_positions_.clear();
-  const Support near_riser = patches_.riserSupport(
-      nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
-      height - kEndMargin * rise, flight.y_min, flight.y_max, run, Edges{height - rise, height},
-      &riser_positions_);
+  const Support near_riser =
+      patches_.riserSupport(nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
+                            height - kEndMargin * rise, flight.y_min, flight.y_max, run,
+                            Edges{height - rise, height}, &riser_positions_);
   if (near_riser.on_plane >= min_points) {
     nosing_x = medianOf(riser_positions_) - flight.riser_offset;
   }
@@ -151,8 +150,7 @@ void FlightExtender::measureCandidate(const Flight& flight, double min_points,
       flight.y_max, rise, riser_planes, &tread_heights_, nullptr);
   candidate.riser_support = patches_.riserSupport(
       nosing_x + flight.riser_offset, height - (1.0 - kEndMargin) * rise,
-      height - kEndMargin * rise, flight.y_min, flight.y_max, run, tread_planes,
-      &riser_positions_);
+      height - kEndMargin * rise, flight.y_min, flight.y_max, run, tread_planes, &riser_positions_);
   // Enough pixels reach the surface, most of those end on it, and most of those could not
   // lie on the surfaces meeting it at its edges instead (a "riser" below the floor is only
   // the floor's points at the corner).
@@ -185,9 +183,7 @@ bool FlightExtender::treadShowsNosing(const Flight& flight, const Candidate& can
   const Support behind = bandSupport(candidate.height, candidate.nosing_x + run + kBandGap,
                                      candidate.nosing_x + (1.0 + kBand) * run, flight);
   const double weight = patches_.pointWeight();
-  const auto seen = [&](const Support& band) {
-    return band.candidates * weight >= kMinBandPixels;
-  };
+  const auto seen = [&](const Support& band) { return band.candidates * weight >= kMinBandPixels; };
   const auto continues = [&](const Support& band) {
     return band.on_plane >= kBandContinuesShare * band.candidates;
   };
@@ -207,7 +203,8 @@ StairStepEstimate FlightExtender::stepOf(const Flight& flight, const Candidate& 
   const Eigen::Vector3d downstairs = -estimate.climbDirection();
   step.nosing_start =
       estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_low, step.height);
-  step.nosing_end = estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_high, step.height);
+  step.nosing_end =
+      estimate.stair_pose * Eigen::Vector3d(step.nosing_x, flight.y_high, step.height);
   step.nosing_stddev =
       std::hypot(finiteOr(candidate.nosing_stddev, kEdgeBand * flight.run), kMinStddev);
   step.start_side_stddev = joined.start_side_stddev;
@@ -255,8 +252,7 @@ int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& f
     box.reach = (kBand + kSearchRuns) * run;
     box.y_low = flight.y_low;
     box.y_high = flight.y_high;
-    patches_.sampleRays(input.intrinsics, *input.depth, flight.camera_from_stair, box,
-                        kMaxSamples);
+    patches_.sampleRays(input.intrinsics, *input.depth, flight.camera_from_stair, box, kMaxSamples);
     const double min_points = params_.min_surface_pixels / patches_.pointWeight();
     if (!refinePrediction(flight, min_points, candidate.nosing_x, candidate.height)) break;
     measureCandidate(flight, min_points, candidate);

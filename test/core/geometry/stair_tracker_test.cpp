@@ -11,55 +11,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-TEST(ScalarKalman, FusesByInverseVariance) {
-  ScalarKalman filter;
-  filter.update(2.0, 4.0);  // first measurement initialises
-  EXPECT_DOUBLE_EQ(filter.mean, 2.0);
-  EXPECT_DOUBLE_EQ(filter.variance, 4.0);
-  filter.update(5.0, 2.0);  // (2/4 + 5/2) / (1/4 + 1/2) = 4, variance 1 / 0.75
-  EXPECT_NEAR(filter.mean, 4.0, 1e-12);
-  EXPECT_NEAR(filter.variance, 4.0 / 3.0, 1e-12);
-  filter.predict(0.5, 2.0);
-  EXPECT_NEAR(filter.variance, 4.0 / 3.0 + 1.0, 1e-12);
-  EXPECT_NEAR(filter.normalisedInnovation(4.0 + 3.0, 2.0 / 3.0), 3.0 / std::sqrt(3.0), 1e-12);
-}
-
-TEST(ScalarKalman, PersistentOutliersPullByABoundedStep) {
-  ScalarKalman filter;
-  filter.reset(0.16, 1e-6);  // a settled rise: 1 mm
-  // 4 sigma gate, 3 rejections: the first three far measurements are dropped...
-  for (int i = 0; i < 3; ++i) EXPECT_FALSE(filter.gatedUpdate(0.08, 1.6e-5, 4.0, 3));
-  EXPECT_DOUBLE_EQ(filter.mean, 0.16);
-  // ... the next is fused as if it lay on the gate: innovation^2 / 16 = 4e-4 total variance,
-  // gain 1e-6 / 4e-4, step 0.08 * 0.0025 = 0.2 mm (a plain update would move 0.16 / 17 = 4.7 mm).
-  EXPECT_TRUE(filter.gatedUpdate(0.08, 1.6e-5, 4.0, 3));
-  EXPECT_NEAR(filter.mean, 0.16 - 0.08 * 1e-6 / 4e-4, 1e-9);
-  // A filter that had it wrong still gets there: measurements at 0.17 with 4 mm noise, the
-  // filter's variance growing as a tracked stair's does between frames.
-  ScalarKalman wrong;
-  wrong.reset(0.13, 4e-6);
-  int frames = 0;
-  while (std::abs(wrong.mean - 0.17) > 0.005 && frames < 100) {
-    wrong.predict(1e-6, 0.1);
-    const double before = wrong.mean;
-    wrong.gatedUpdate(0.17, 1.6e-5, 4.0, 3);
-    EXPECT_LT(std::abs(wrong.mean - before), 0.01) << "frame " << frames;
-    ++frames;
-  }
-  EXPECT_LT(frames, 30);
-}
-
-TEST(PlanarKalman, UpdatesOnlyAlongTheMeasuredDirection) {
-  PlanarKalman filter;
-  filter.reset(Eigen::Vector2d(1.0, 1.0), 1.0);
-  filter.updateAlong(Eigen::Vector2d::UnitX(), 3.0, 1.0);
-  EXPECT_NEAR(filter.mean.x(), 2.0, 1e-12);
-  EXPECT_NEAR(filter.mean.y(), 1.0, 1e-12);
-  EXPECT_NEAR(filter.covariance(0, 0), 0.5, 1e-12);
-  EXPECT_NEAR(filter.covariance(1, 1), 1.0, 1e-12);
-  EXPECT_NEAR(filter.covariance(0, 1), 0.0, 1e-12);
-}
-
 // A stair in the fixed frame: lattice step k's nosing centre at origin + k (run, rise) along
 // the climbing direction `yaw`.
 struct WorldStair {
