@@ -15,6 +15,7 @@ using test::Scenario;
 using test::TestStair;
 
 using test::ascendingFront;
+using test::descendingFromLanding;
 using test::withStrayTread;
 
 // A large stray "tread" between the camera and the flight, higher than the landing (a table

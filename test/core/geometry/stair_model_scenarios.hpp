@@ -43,8 +43,8 @@ struct Scenario {
 // where it is nearer than what is there: the plane coordinate[axis] = level, the other two
 // coordinates (in x, y, z order) within [low0, high0] and [low1, high1].
 inline void paintRectangle(const Scenario& s, const PinholeIntrinsics& k, int axis, double level,
-                    double low0, double high0, double low1, double high1, SurfaceClass surface,
-                    RenderedStair& out) {
+                           double low0, double high0, double low1, double high1,
+                           SurfaceClass surface, RenderedStair& out) {
   const Eigen::Vector3d origin = s.stair_from_camera.translation();
   const int first = axis == 0 ? 1 : 0;
   const int second = axis == 2 ? 1 : 2;
@@ -112,8 +112,7 @@ inline Result run(const Scenario& s, StairModelParams params = {}) {
   paintStrays(s, k, rendered);
   paintSpill(s, k, rendered);
   if (s.risers_unlabelled) rendered.class_mask.setTo(kBackground, rendered.class_mask == kRiser);
-  if (s.noise_k > 0.0 || s.outliers > 0.0)
-    addDepthNoise(rendered.depth, s.noise_k, s.outliers, 7);
+  if (s.noise_k > 0.0 || s.outliers > 0.0) addDepthNoise(rendered.depth, s.noise_k, s.outliers, 7);
   Result result;
   buildTestClouds(rendered, k, s.stride, result.clouds);
   const std::vector<StairLine> lines = testNosingLines(s.stair, s.stair_from_camera, k);
@@ -133,6 +132,15 @@ inline Scenario ascendingFront(double distance = 1.5, double height = 1.0) {
   Scenario s;
   const Eigen::Vector3d eye(-distance, 0.0, height - s.stair.rise);
   s.stair_from_camera = cameraLookingAt(eye, Eigen::Vector3d(0.6, 0.0, 0.0));
+  return s;
+}
+
+inline Scenario descendingFromLanding(double distance = 1.0, double height = 1.0) {
+  Scenario s;
+  const double top_x = s.stair.nosingX(s.stair.steps);
+  const double top_z = s.stair.treadHeight(s.stair.steps);
+  const Eigen::Vector3d eye(top_x + distance, 0.0, top_z + height);
+  s.stair_from_camera = cameraLookingAt(eye, Eigen::Vector3d(0.0, 0.0, -0.2));
   return s;
 }
 

@@ -17,6 +17,7 @@ using test::TestStair;
 constexpr double kDeg = M_PI / 180.0;
 
 using test::ascendingFront;
+using test::descendingFromLanding;
 
 TEST(StairModel, AscendingFrontalExact) {
   const Scenario s = ascendingFront();
@@ -33,15 +34,6 @@ TEST(StairModel, AscendingFrontalExact) {
   EXPECT_NEAR(e.climbDirection().dot(Eigen::Vector3d::UnitX()), 1.0, 1e-4);
   EXPECT_NEAR(e.up().dot(Eigen::Vector3d::UnitZ()), 1.0, 1e-9);
   EXPECT_NEAR(e.distance_to_first_step, 0.0, 0.005);
-}
-
-Scenario descendingFromLanding(double distance = 1.0, double height = 1.0) {
-  Scenario s;
-  const double top_x = s.stair.nosingX(s.stair.steps);
-  const double top_z = s.stair.treadHeight(s.stair.steps);
-  const Eigen::Vector3d eye(top_x + distance, 0.0, top_z + height);
-  s.stair_from_camera = test::cameraLookingAt(eye, Eigen::Vector3d(0.0, 0.0, -0.2));
-  return s;
 }
 
 TEST(StairModel, DescendingFromLanding) {
