@@ -92,5 +92,33 @@ TEST(HeadDecoder, DropsCellsWithNonFiniteLocationsOrConfidence) {
   EXPECT_EQ(cells[0].row, 3);
 }
 
+TEST(HeadDecoder, UndoesTheCellNormalisationOnTheStairNetGrid) {
+  // 512 pixels, 64 x 32 cells: 16 pixels wide, 8 tall.
+  NetworkOutputs outputs;
+  outputs.allocate(512, 64, 32);
+  // Cell (12, 5) with its piece written right to left: decoding puts the left endpoint first.
+  outputs.confidenceMap(LineType::kConcave).at<float>(12, 5) = 0.8f;
+  outputs.locationMap(LineType::kConcave, kStartX).at<float>(12, 5) = 0.75f;
+  outputs.locationMap(LineType::kConcave, kStartY).at<float>(12, 5) = 0.25f;
+  outputs.locationMap(LineType::kConcave, kEndX).at<float>(12, 5) = 0.25f;
+  outputs.locationMap(LineType::kConcave, kEndY).at<float>(12, 5) = 1.0f;
+  outputs.confidenceMap(LineType::kConcave).at<float>(3, 3) = 0.5f;   // not above 0.5
+  outputs.confidenceMap(LineType::kConcave).at<float>(20, 7) = 0.9f;  // but no usable location
+  outputs.locationMap(LineType::kConcave, kEndY).at<float>(20, 7) = std::nanf("");
+  std::vector<CellSegment> cells;
+  decodeCells(outputs, LineType::kConcave, 0.5f, cells);
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].type, LineType::kConcave);
+  EXPECT_EQ(cells[0].row, 12);
+  EXPECT_EQ(cells[0].col, 5);
+  EXPECT_FLOAT_EQ(cells[0].confidence, 0.8f);
+  EXPECT_FLOAT_EQ(cells[0].start.x, (5 + 0.25f) * 16);
+  EXPECT_FLOAT_EQ(cells[0].start.y, (12 + 1.0f) * 8);
+  EXPECT_FLOAT_EQ(cells[0].end.x, (5 + 0.75f) * 16);
+  EXPECT_FLOAT_EQ(cells[0].end.y, (12 + 0.25f) * 8);
+  decodeCells(outputs, LineType::kConvex, 0.0f, cells);  // appends nothing: no convex cells
+  EXPECT_EQ(cells.size(), 1u);
+}
+
 }  // namespace
 }  // namespace stairnet
