@@ -28,6 +28,9 @@ void bothEdges(std::vector<float>& values, EdgeEstimate& lower, EdgeEstimate& up
 // Value at quantile q in [0, 1] (nearest rank); `values` is reordered. NaN when empty.
 double quantile(std::vector<float>& values, double q);
 
+// The upper median (rank n / 2); `values` is reordered. NaN when empty.
+double upperMedian(std::vector<double>& values);
+
 // Median of all pairwise slopes (Theil-Sen) of y over x; NaN with fewer than 2 distinct x.
 double theilSenSlope(const std::vector<double>& x, const std::vector<double>& y,
                      std::vector<double>& scratch);

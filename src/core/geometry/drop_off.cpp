@@ -1,4 +1,5 @@
 #include "stairnet/geometry/drop_off.hpp"
+#include "stairnet/geometry/robust_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,12 +11,6 @@
 
 namespace stairnet {
 namespace {
-
-double medianOf(std::vector<double>& values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 // Noise of one depth sample's height at range z (the sensor's sigma grows with z^2).
 double heightTolerance(double base, double z) { return base + 0.003 * z * z; }
@@ -43,8 +38,8 @@ bool DropOffDetector::detectTyped(const cv::Mat& labels, const cv::Mat& depth,
     }
   }
   if (static_cast<int>(heights_.size()) < params_.min_floor_samples) return false;
-  const double floor_height = medianOf(heights_);  // relative to the camera
-  if (!(floor_height < -0.1)) return false;        // the camera stands above its floor
+  const double floor_height = upperMedian(heights_);  // relative to the camera
+  if (!(floor_height < -0.1)) return false;           // the camera stands above its floor
 
   const auto onFloor = [&](const Eigen::Vector3f& p) {
     return std::abs(up_camera.dot(p) - floor_height) <=
@@ -127,7 +122,7 @@ bool DropOffDetector::detectTyped(const cv::Mat& labels, const cv::Mat& depth,
       kept[i] = residual <= 0.1;
     }
   }
-  if (medianOf(residuals) > params_.max_edge_residual) return false;
+  if (upperMedian(residuals) > params_.max_edge_residual) return false;
 
   // Extent along the edge, at the floor's height.
   double low = 1e9, high = -1e9;
@@ -150,7 +145,7 @@ bool DropOffDetector::detectTyped(const cv::Mat& labels, const cv::Mat& depth,
   drop_off.edge_end = b;
   drop_off.up_flight = away;
   drop_off.columns = columns;
-  drop_off.drop_height = below_heights_.size() >= 3 ? medianOf(below_heights_) : kNotEstimated;
+  drop_off.drop_height = below_heights_.size() >= 3 ? upperMedian(below_heights_) : kNotEstimated;
   return true;
 }
 

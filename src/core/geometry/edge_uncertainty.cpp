@@ -1,4 +1,5 @@
 #include "stairnet/geometry/edge_uncertainty.hpp"
+#include "stairnet/geometry/robust_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,12 +7,6 @@
 namespace stairnet {
 
 namespace {
-
-double median(std::vector<double> values) {
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
 
 // RMS angle (radians) of the risers' horizontal normals about the climbing direction.
 double yawUncertainty(const StairEstimate& estimate) {
@@ -40,10 +35,10 @@ std::vector<double> latticeResiduals(const StairEstimate& estimate) {
   std::vector<double> runs, starts;
   for (std::size_t i = 0; i + 1 < n; ++i)
     runs.push_back(estimate.steps[i + 1].nosing_x - estimate.steps[i].nosing_x);
-  const double run = median(runs);
+  const double run = upperMedian(runs);
   for (std::size_t i = 0; i < n; ++i)
     starts.push_back(estimate.steps[i].nosing_x - static_cast<double>(i) * run);
-  const double start = median(starts);
+  const double start = upperMedian(starts);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = estimate.steps[i].nosing_x - start - static_cast<double>(i) * run;
     residuals[i] = std::isfinite(r) ? r : 0.0;

@@ -1,4 +1,5 @@
 #include "stairnet/geometry/foothold_depth_check.hpp"
+#include "stairnet/geometry/robust_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -46,12 +47,6 @@ constexpr double kMinValidShare = 0.3;
 constexpr int kMinValidPoints = 3;
 // The plane's offset in the depth needs this many of the region's points on it.
 constexpr std::size_t kMinPlanePoints = 10;
-
-double median(std::vector<double>& values) {
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
 
 enum class LineState { kUnknown, kOnPlane, kFarther, kNearer };
 
@@ -116,7 +111,7 @@ class TreadPlaneSampler {
     if (valid < kMinValidPoints || valid < kMinValidShare * count) return verdict;
     verdict.threshold =
         kThresholdScale * tolerance_sum / valid / std::sqrt(valid) + kThresholdFloor;
-    const double middle = median(residuals_);
+    const double middle = upperMedian(residuals_);
     verdict.residual = middle;
     verdict.state = middle > verdict.threshold    ? LineState::kFarther
                     : middle < -verdict.threshold ? LineState::kNearer
@@ -232,7 +227,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   // no offset to take out, and the scans' starting lines tell whether they can judge.
   const bool seen =
       on_plane.size() >= kMinPlanePoints && 2 * on_plane.size() >= static_cast<std::size_t>(valid);
-  const double offset = seen ? median(on_plane) : 0.0;
+  const double offset = seen ? upperMedian(on_plane) : 0.0;
 
   // The band of the region the depth sees on its plane, from lines across its middle half: a
   // descending flight hides each tread's part behind the step above, where everything is nearer.

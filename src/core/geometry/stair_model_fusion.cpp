@@ -1,4 +1,5 @@
 #include "stairnet/geometry/stair_model_fusion.hpp"
+#include "stairnet/geometry/robust_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -37,16 +38,10 @@ CloudParams depthCloudParams(const StairModelParams& params) {
   return cloud;
 }
 
-double median(std::vector<double> values) {
-  if (values.empty()) return kNotEstimated;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
 // Every measured value within 25 % (at least 3 cm) of the values' median and inside [low, high].
 bool consistent(const std::vector<double>& values, double low, double high) {
-  const double centre = median(values);
+  std::vector<double> scratch = values;
+  const double centre = upperMedian(scratch);
   if (!std::isfinite(centre)) return true;
   const double tolerance = std::max(0.03, 0.25 * centre);
   return std::all_of(values.begin(), values.end(), [&](double value) {

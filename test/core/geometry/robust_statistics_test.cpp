@@ -153,3 +153,12 @@ TEST(RobustStatistics, BimodalityIsSeparationOverPooledStddev) {
 
 }  // namespace
 }  // namespace stairnet
+
+TEST(UpperMedian, TakesRankHalfOfTheValuesAndNanWhenEmpty) {
+  std::vector<double> odd = {5.0, 1.0, 3.0};
+  EXPECT_DOUBLE_EQ(stairnet::upperMedian(odd), 3.0);
+  std::vector<double> even = {4.0, 1.0, 3.0, 2.0};  // ranks 0..3: rank 2 is 3
+  EXPECT_DOUBLE_EQ(stairnet::upperMedian(even), 3.0);
+  std::vector<double> empty;
+  EXPECT_TRUE(std::isnan(stairnet::upperMedian(empty)));
+}

@@ -104,8 +104,8 @@ void trimFlight(std::vector<StepBuild>& flight) {
       rises.push_back(flight[i].height - flight[i - 1].height);
       runs.push_back(flight[i].nosing_x - flight[i - 1].nosing_x);
     }
-    const double typical_rise = median(rises);
-    const double typical_run = median(runs);
+    const double typical_rise = upperMedian(rises);
+    const double typical_run = upperMedian(runs);
     const std::size_t n = flight.size();
     const bool first_off = off(flight[1].height - flight[0].height, typical_rise) ||
                            off(flight[1].nosing_x - flight[0].nosing_x, typical_run);
@@ -132,7 +132,7 @@ void dropNarrowEnds(std::vector<StepBuild>& flight) {
     for (std::size_t i = 0; i < flight.size(); ++i) {
       if (i != end && std::isfinite(flight[i].width)) others.push_back(flight[i].width);
     }
-    return !others.empty() && width < kNarrowEndShare * median(others);
+    return !others.empty() && width < kNarrowEndShare * upperMedian(others);
   };
   while (flight.size() >= 3) {
     if (narrow(flight.size() - 1)) {

@@ -150,7 +150,7 @@ void summariseSteps(const std::vector<StairStepEstimate>& steps, ValueOf value_o
   double spread = 0.0;
   for (double v : values) spread += (v - mean) * (v - mean);
   spread = values.size() > 1 ? std::sqrt(spread / (count - 1)) : 0.0;
-  value = use_median ? median(values) : mean;
+  value = use_median ? upperMedian(values) : mean;
   stddev = std::max(std::sqrt(variance_sum) / count, spread / std::sqrt(count));
 }
 

@@ -132,8 +132,8 @@ NosingOffsets nosingOffsets(const MeasuredSurfaces& surfaces, const Pairing& pai
   if (!overhangs.empty()) {
     offsets.overhang_stddev = std::sqrt(edge_variance) / static_cast<double>(overhangs.size());
   }
-  offsets.overhang = overhangs.empty() ? 0.0 : median(overhangs);
-  offsets.thickness = thicknesses.empty() ? 0.0 : median(thicknesses);
+  offsets.overhang = overhangs.empty() ? 0.0 : upperMedian(overhangs);
+  offsets.thickness = thicknesses.empty() ? 0.0 : upperMedian(thicknesses);
   return offsets;
 }
 
@@ -232,7 +232,7 @@ void addRiserSteps(const StairModelParams& params, const MeasuredSurfaces& surfa
       riser_heights.push_back(riser.high_edge.value - riser.low_edge.value);
     }
   }
-  const double typical_height = riser_heights.empty() ? kNotEstimated : median(riser_heights);
+  const double typical_height = riser_heights.empty() ? kNotEstimated : upperMedian(riser_heights);
   for (std::size_t r = 0; r < risers.size(); ++r) {
     const Surface& riser = risers[r];
     if (pairing.riser_used[r] || !riser.high_edge.valid) continue;

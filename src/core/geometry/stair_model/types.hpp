@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "stairnet/geometry/plane_fit.hpp"
+#include "stairnet/geometry/robust_statistics.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
 #include "stairnet/geometry/surface_segmentation.hpp"
 
@@ -110,14 +111,6 @@ struct StepBuild {
 };
 
 inline double hypot3(double a, double b, double c) { return std::sqrt(a * a + b * b + c * c); }
-
-// The upper median (rank n / 2); `values` is reordered. NaN when empty.
-inline double median(std::vector<double>& values) {
-  if (values.empty()) return kNotEstimated;
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
 
 }  // namespace stair_passes
 }  // namespace stairnet
