@@ -487,7 +487,7 @@ def summarize_footholds(models, tracked, odom_from_base):
         for step in m.steps:
             flags[step.foothold_status] = flags.get(step.foothold_status, 0) + 1
     names = {0: "ok", 1: "empty", 2: "too shallow", 3: "back edge hidden", 4: "no tread",
-             5: "edge uncertain", 6: "no depth support"}
+             5: "edge uncertain", 6: "no depth support", 7: "not seen by the depth"}
     out.append("per-frame steps by foothold status: %s" % (", ".join(
         "%s %d" % (names.get(k, str(k)), v) for k, v in sorted(flags.items())) or "none"))
     rows = []

@@ -175,7 +175,9 @@ void fillFootholdFields(const std::vector<stairnet::Foothold>& footholds, StairM
                       static_cast<int>(stairnet::FootholdStatus::kUncertain) ==
                           StairStep::FOOTHOLD_UNCERTAIN &&
                       static_cast<int>(stairnet::FootholdStatus::kNoDepthSupport) ==
-                          StairStep::FOOTHOLD_NO_DEPTH_SUPPORT,
+                          StairStep::FOOTHOLD_NO_DEPTH_SUPPORT &&
+                      static_cast<int>(stairnet::FootholdStatus::kNotSeen) ==
+                          StairStep::FOOTHOLD_NOT_SEEN,
                   "FootholdStatus must match StairStep.msg");
     step.foothold_status = static_cast<std::uint8_t>(foothold.status);
     if (foothold.has_tread) toPolygon(foothold.tread_polygon, step.tread_polygon);

@@ -28,9 +28,12 @@ struct FootholdDepthView {
 // plane. Clearly farther means the ray passes the nosing or an open side (no tread there);
 // nearer inside the side ring means a wall. The region's front and sides are moved in to where
 // the support ends, plus the margin; a region whose own pixels mostly lie beyond its plane is
-// withheld (FootholdStatus::kNoDepthSupport). Missing depth (holes) and nearer surfaces in front
-// of the region (occlusion by the step above, an object) are no evidence either way. Regions
-// shrunk below min_depth are flagged too shallow, those with nothing left empty.
+// withheld (FootholdStatus::kNoDepthSupport). A region stays usable only where the depth showed
+// its front and each side that is not at the image border: the edge itself, or the tread on its
+// plane past the margin (by more than a line's lag). Otherwise it keeps its geometry and is
+// flagged kNotSeen: a tread above the camera or seen at a grazing angle, a front hidden by an
+// object, an edge lost in holes. Regions shrunk below min_depth are flagged too shallow, those
+// with nothing left empty.
 void checkFootholdsAgainstDepth(const StairEstimate& estimate, const FootholdParams& params,
                                 const FootholdDepthView& view, std::vector<Foothold>& footholds);
 

@@ -39,6 +39,7 @@ enum class FootholdStatus : std::uint8_t {
   kNoTread = 4,         // the tread's extent is unknown (no run, tread not seen)
   kUncertain = 5,       // an edge is known worse than kMaxEdgeStddev: no usable region
   kNoDepthSupport = 6,  // the measured depth shows no tread under the region (lies beyond it)
+  kNotSeen = 7,         // the depth sees none of the region on its tread: nothing checked it
 };
 const char* footholdStatusName(FootholdStatus status);
 

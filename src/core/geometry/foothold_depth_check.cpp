@@ -15,7 +15,7 @@ namespace {
 // apart; points on a line this far apart, in stretches of at most kSegmentLength (a nosing
 // misplaced by a yaw error overruns at one end only).
 constexpr double kLineStep = 0.005;
-// Lines across the region's middle, for the band the depth sees, this far apart.
+// Lines across the region, for the band the depth sees, this far apart.
 constexpr double kBandStep = 0.01;
 constexpr double kFrontPointSpacing = 0.01;
 constexpr double kSidePointSpacing = 0.005;
@@ -32,10 +32,10 @@ constexpr double kThresholdFloor = 0.004;
 constexpr double kPlaneHeightError = 0.005;
 // Past a nosing or a side the residual grows at least 0.8 m per metre (the ray meets the riser
 // or the ground behind the edge), so a line found off by its threshold may lie up to
-// kLagPerResidual * threshold past the edge; the ring reaches kScanSlack beyond the margin to
-// see edges that close to it.
+// kLagPerResidual * threshold past the edge; the ring reaches kScanSlack beyond the margin, so
+// that even at 3 m (a lag of about 4 cm) a tread that goes on past the margin shows it.
 constexpr double kLagPerResidual = 1.25;
-constexpr double kScanSlack = 0.04;
+constexpr double kScanSlack = 0.08;
 // A growing residual passes the threshold by at most a line step's growth (under a centimetre)
 // plus noise; one this far above it has jumped.
 constexpr double kJumpFactor = 2.0;
@@ -47,6 +47,11 @@ constexpr double kMinValidShare = 0.3;
 constexpr int kMinValidPoints = 3;
 // The plane's offset in the depth needs this many of the region's points on it.
 constexpr std::size_t kMinPlanePoints = 10;
+// Rays meeting the tread plane at less than this angle's sine (6 degrees) read nothing of it:
+// the plane's own height error alone would be 5 cm of depth there. A camera less than
+// kMinViewHeight above the plane sees no tread at all (the tread above it shows its riser).
+constexpr double kMinIncidenceSine = 0.1;
+constexpr double kMinViewHeight = 0.03;
 
 enum class LineState { kUnknown, kOnPlane, kFarther, kNearer };
 
@@ -88,11 +93,12 @@ class TreadPlaneSampler {
     if (!isValidDepth(measured)) return false;
     const Eigen::Vector3d ray((col - intrinsics_.cx) / intrinsics_.fx,
                               (row - intrinsics_.cy) / intrinsics_.fy, 1.0);
+    const double incidence = std::abs(plane_in_camera_.normal.dot(ray));
+    if (!(incidence >= kMinIncidenceSine * ray.norm())) return false;
     plane_z = plane_in_camera_.rayParameter(Eigen::Vector3d::Zero(), ray);
     if (!(plane_z > 0.0)) return false;
     residual = measured - plane_z;
-    tolerance = planeTolerance(plane_z * plane_z) +
-                kPlaneHeightError / std::abs(plane_in_camera_.normal.dot(ray));
+    tolerance = planeTolerance(plane_z * plane_z) + kPlaneHeightError / incidence;
     return true;
   }
 
@@ -128,16 +134,31 @@ class TreadPlaneSampler {
   std::vector<double> residuals_;
 };
 
+// What one scan found: how far to move the edge in (0: the support reaches past the margin, or
+// nothing was seen), -1 where no line of the region is on the tread; and whether the depth
+// showed the edge or the support past the margin (false: holes, hidden, out of view).
+struct EdgeScan {
+  double trim = 0.0;
+  bool verified = false;
+  bool seen = false;  // any line of the scan had depth on it
+};
+
 // The lines of one scan: line_at(offset) at `offset` metres inside the region's edge (negative:
-// in the ring outside it), up to `extent` (the region's far side). Returns how far to move the
-// edge in (0: the support reaches past the margin), or -1 where no line of the region is on the
-// tread.
+// in the ring outside it), up to `extent` (the region's far side).
 template <typename LineAt>
-double edgeTrim(LineAt line_at, double start, double extent, double margin, bool nearer_is_edge) {
+EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bool nearer_is_edge) {
+  EdgeScan scan;
   // A wall is nearer than the tread beside it, but so is anything hiding the tread: nearer
   // counts as an edge only where the scan starts on the tread.
   LineVerdict verdict = line_at(start);
-  if (nearer_is_edge && verdict.state != LineState::kOnPlane) return 0.0;
+  // Out of view or in a hole this far in (a side said to be at the image border may not be):
+  // the scan starts at the first line the depth sees, up to the region's middle.
+  while (verdict.state == LineState::kUnknown && start + kLineStep < 0.5 * extent) {
+    start += kLineStep;
+    verdict = line_at(start);
+  }
+  scan.seen = verdict.state != LineState::kUnknown;
+  if (nearer_is_edge && verdict.state == LineState::kUnknown) return scan;
   const auto is_edge = [&](const LineVerdict& line) {
     return line.state == LineState::kFarther ||
            (nearer_is_edge && line.state == LineState::kNearer);
@@ -149,23 +170,43 @@ double edgeTrim(LineAt line_at, double start, double extent, double margin, bool
   const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
     const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
     const double lag = kLineStep + (jump ? 0.0 : kLagPerResidual * verdict.threshold);
-    return std::max(0.0, edge_offset + lag + margin);
+    scan.trim = std::max(0.0, edge_offset + lag + margin);
+    scan.verified = true;
+    return scan;
   };
-  if (verdict.state == LineState::kNearer) return 0.0;  // hidden this far in: unverified
-  if (verdict.state == LineState::kFarther) {
+  // A front hidden this far in is unverified; a side that starts on something nearer has
+  // spilled onto a wall (or whatever hides the tread there) and moves in like one that starts
+  // beyond the tread.
+  if (verdict.state == LineState::kNearer && !nearer_is_edge) return scan;
+  if (verdict.state != LineState::kOnPlane && verdict.state != LineState::kUnknown) {
     // Already off the tread this far inside: the support begins further in.
     for (double offset = start + kLineStep; offset < extent; offset += kLineStep) {
       const LineVerdict inner = line_at(offset);
       if (inner.state == LineState::kOnPlane) return trim_after(offset - kLineStep, verdict);
       if (inner.state != LineState::kUnknown) verdict = inner;
     }
-    return -1.0;
+    scan.trim = -1.0;
+    scan.verified = true;
+    return scan;
   }
   for (double offset = start - kLineStep; offset >= -(margin + kScanSlack); offset -= kLineStep) {
     verdict = line_at(offset);
+    scan.seen = scan.seen || verdict.state != LineState::kUnknown;
     if (is_edge(verdict)) return trim_after(offset, verdict);
+    // The tread seen on its plane past the margin: the support reaches that far.
+    // (A line up to the threshold's lag past an edge may still read on the plane.)
+    if (verdict.state == LineState::kOnPlane &&
+        offset <= -(margin + kLineStep + kLagPerResidual * verdict.threshold)) {
+      scan.verified = true;
+    }
   }
-  return 0.0;
+  return scan;
+}
+
+// A region nothing could check is withheld, unless it is flagged for a reason already.
+void markNotSeen(Foothold& foothold) {
+  if (foothold.status == FootholdStatus::kOk || foothold.status == FootholdStatus::kBackEdgeHidden)
+    foothold.status = FootholdStatus::kNotSeen;
 }
 
 void rebuildRegion(Foothold& foothold, double front, double right, double left,
@@ -204,6 +245,11 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     plane.normal = estimate.up();
     plane.offset = -plane.normal.dot(foothold.region[0]);
   }
+  const double normal_up = plane.normal.dot(estimate.up()) >= 0.0 ? 1.0 : -1.0;
+  if (normal_up * plane.signedDistance(view.frame_from_camera.translation()) < kMinViewHeight) {
+    markNotSeen(foothold);
+    return;
+  }
   TreadPlaneSampler sampler(view, plane, foothold);
 
   // The region's own pixels: their offset from the plane (the fit's bias), and whether most of
@@ -229,56 +275,83 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
       on_plane.size() >= kMinPlanePoints && 2 * on_plane.size() >= static_cast<std::size_t>(valid);
   const double offset = seen ? upperMedian(on_plane) : 0.0;
 
-  // The band of the region the depth sees on its plane, from lines across its middle half: a
-  // descending flight hides each tread's part behind the step above, where everything is nearer.
+  // The band of the region the depth sees on its plane: the rows across it where a stretch of
+  // the line lies on the plane (a descending flight hides each tread's part behind the step
+  // above, where everything is nearer; a region cut by the image border is seen in part).
   const double depth = foothold.depth, width = foothold.width;
-  const int middle_points = std::max(2, static_cast<int>(0.5 * width / kFrontPointSpacing) + 1);
-  const double middle_spacing = 0.5 * width / (middle_points - 1);
-  double band_start = depth, band_end = -1.0;
-  for (double u = kBandStep / 2; u < depth; u += kBandStep) {
-    const LineVerdict verdict =
-        sampler.line(u, 0.25 * width, 0.0, middle_spacing, middle_points, offset);
-    if (verdict.state != LineState::kOnPlane) continue;
-    band_start = std::min(band_start, u);
-    band_end = std::max(band_end, u);
-  }
-  const bool band = band_end >= band_start;
-
-  // The front, in stretches along the nosing; the trim is the worst stretch's.
   const int segments = std::max(1, static_cast<int>(std::lround(width / kSegmentLength)));
   const double segment = width / segments;
-  const int front_points = std::max(2, static_cast<int>(segment / kFrontPointSpacing) + 1);
-  const double front_spacing = segment / (front_points - 1);
-  const double front_start = band ? band_start : std::min(kScanStart, 0.5 * depth);
-  double front = 0.0;
-  for (int s = 0; s < segments; ++s) {
-    const double v0 = s * segment;
-    const double trim = edgeTrim(
-        [&](double u) { return sampler.line(u, v0, 0.0, front_spacing, front_points, offset); },
-        front_start, depth, params.front_margin, false);
-    front = trim < 0.0 ? depth : std::max(front, trim);
+  const int segment_points = std::max(2, static_cast<int>(segment / kFrontPointSpacing) + 1);
+  const double segment_spacing = segment / (segment_points - 1);
+  double band_start = depth, band_end = -1.0;
+  for (double u = kBandStep / 2; u < depth; u += kBandStep) {
+    for (int s = 0; s < segments; ++s) {
+      const LineVerdict verdict =
+          sampler.line(u, s * segment, 0.0, segment_spacing, segment_points, offset);
+      if (verdict.state != LineState::kOnPlane) continue;
+      band_start = std::min(band_start, u);
+      band_end = std::max(band_end, u);
+      break;
+    }
+  }
+  const bool band = band_end >= band_start;
+  // No line across the region lies on its plane: the depth does not see this tread (above the
+  // camera, at a grazing angle, in a hole). Its region is extrapolated from the risers and the
+  // lattice, with no edge the depth could check: withheld.
+  if (!band) {
+    markNotSeen(foothold);
+    return;
   }
 
   // The sides, along the seen band: an open side sees the ground beyond, a wall is nearer.
   double right = 0.0, left = 0.0;
-  if (band) {
+  bool sides_checked = true;
+  {
     const double band_depth = band_end - band_start;
     const int side_points = std::max(2, static_cast<int>(band_depth / kSidePointSpacing) + 1);
     const double side_spacing = band_depth / (side_points - 1);
     const double side_start = std::min(kScanStart, 0.5 * width);
-    const auto side_trim = [&](bool right_side) {
-      const double trim = edgeTrim(
+    // Where the view ends (the image border) the region stops, inset by the margin: no edge
+    // there to check.
+    const auto side_trim = [&](bool right_side, bool at_border) {
+      const EdgeScan scan = edgeTrim(
           [&](double inside) {
             const double v = right_side ? inside : width - inside;
             return sampler.line(band_start, v, side_spacing, 0.0, side_points, offset);
           },
           side_start, width, params.side_margin, true);
-      return trim < 0.0 ? width : trim;
+      sides_checked = sides_checked && (scan.verified || at_border);
+      return scan.trim < 0.0 ? width : scan.trim;
     };
-    right = side_trim(true);
-    left = side_trim(false);
+    right = side_trim(true, step.start_side_at_border);
+    left = side_trim(false, step.end_side_at_border);
   }
+  // Then the front, between the sides as moved in, in stretches along the nosing; the trim is
+  // the worst stretch's. A stretch out of view tells nothing, nor does one wholly off the tread;
+  // one seen whose edge the depth does not show leaves the front unchecked.
+  double front = 0.0;
+  bool front_checked = false, front_unchecked = false;
+  const double front_width = width - right - left;
+  const int front_segments =
+      std::max(1, static_cast<int>(std::lround(front_width / kSegmentLength)));
+  const double front_segment = front_width / front_segments;
+  const int front_points = std::max(2, static_cast<int>(front_segment / kFrontPointSpacing) + 1);
+  const double front_spacing = front_segment / (front_points - 1);
+  for (int s = 0; s < front_segments && front_width > 0.0; ++s) {
+    const double v0 = right + s * front_segment;
+    const EdgeScan scan = edgeTrim(
+        [&](double u) { return sampler.line(u, v0, 0.0, front_spacing, front_points, offset); },
+        band_start, depth, params.front_margin, false);
+    if (scan.trim < 0.0) continue;
+    front = std::max(front, scan.trim);
+    front_checked = front_checked || scan.verified;
+    front_unchecked = front_unchecked || (scan.seen && !scan.verified);
+  }
+
   if (front > 0.0 || right > 0.0 || left > 0.0) rebuildRegion(foothold, front, right, left, params);
+  // A region is usable only where the depth showed its front and its sides (or the view ends).
+  if (foothold.has_region && (!front_checked || front_unchecked || !sides_checked))
+    markNotSeen(foothold);
 }
 
 }  // namespace

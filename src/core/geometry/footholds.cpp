@@ -42,6 +42,8 @@ const char* footholdStatusName(FootholdStatus status) {
       return "edge too uncertain";
     case FootholdStatus::kNoDepthSupport:
       return "no tread in the depth";
+    case FootholdStatus::kNotSeen:
+      return "tread not seen by the depth";
     case FootholdStatus::kNoTread:
       break;
   }

@@ -169,55 +169,102 @@ TEST(FootholdDepthCheck, TrimsARegionThatOverrunsTheNosing) {
   EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
 }
 
+// Spills of 6 cm, and of 20 cm, wider than the scan's 6 cm start: the line there already sees
+// the floor beside the flight (or the wall), so the side moves in to where the tread begins.
 TEST(FootholdDepthCheck, TrimsASideSpillOverAnOpenSide) {
   const Camera c = camera();
-  // The right side 6 cm beyond the true one, over the floor beside the flight.
-  const Checked r = check(stepEstimate(kNosingX, -kHalfWidth - 0.06), render(Scene(), c), c);
-  EXPECT_NEAR(rightY(r.before), -kHalfWidth + 0.0, 1e-9);
-  ASSERT_TRUE(r.after.usable());
-  const double safe_right = -kHalfWidth + kDefaults.side_margin;
-  EXPECT_GE(rightY(r.after), safe_right);
-  EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
-  EXPECT_NEAR(frontX(r.after), frontX(r.before), 1e-9);
-  EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
+  const cv::Mat depth = render(Scene(), c);
+  for (const double spill : {0.06, 0.2}) {
+    SCOPED_TRACE(spill);
+    const Checked r = check(stepEstimate(kNosingX, -kHalfWidth - spill), depth, c);
+    EXPECT_NEAR(rightY(r.before), -kHalfWidth - spill + 0.06, 1e-9);
+    ASSERT_TRUE(r.after.usable());
+    const double safe_right = -kHalfWidth + kDefaults.side_margin;
+    EXPECT_GE(rightY(r.after), safe_right);
+    EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
+    EXPECT_NEAR(frontX(r.after), frontX(r.before), 1e-9);
+    EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
+  }
 }
 
 TEST(FootholdDepthCheck, TrimsASideSpillIntoAWall) {
   const Camera c = camera();
   Scene scene;
   scene.wall = true;
-  // The left side 6 cm into the wall at y = 0.5.
-  StairEstimate estimate = stepEstimate();
-  estimate.steps[0].nosing_end.y() = kHalfWidth + 0.06;
-  const Checked r = check(estimate, render(scene, c), c);
-  EXPECT_NEAR(leftY(r.before), kHalfWidth + 0.0, 1e-9);
-  ASSERT_TRUE(r.after.usable());
-  const double safe_left = kHalfWidth - kDefaults.side_margin;
-  EXPECT_LE(leftY(r.after), safe_left);
-  EXPECT_GE(leftY(r.after), safe_left - kMaxLag);
-  EXPECT_NEAR(rightY(r.after), rightY(r.before), 1e-9);
+  const cv::Mat depth = render(scene, c);
+  for (const double spill : {0.06, 0.2}) {
+    SCOPED_TRACE(spill);
+    // The left side this far into the wall at y = 0.5.
+    StairEstimate estimate = stepEstimate();
+    estimate.steps[0].nosing_end.y() = kHalfWidth + spill;
+    const Checked r = check(estimate, depth, c);
+    EXPECT_NEAR(leftY(r.before), kHalfWidth + spill - 0.06, 1e-9);
+    ASSERT_TRUE(r.after.usable());
+    const double safe_left = kHalfWidth - kDefaults.side_margin;
+    EXPECT_LE(leftY(r.after), safe_left);
+    EXPECT_GE(leftY(r.after), safe_left - kMaxLag);
+    EXPECT_NEAR(rightY(r.after), rightY(r.before), 1e-9);
+  }
 }
 
-TEST(FootholdDepthCheck, OcclusionIsNoEvidence) {
+// An object in front of the nosing is no evidence against the region, but the front behind it
+// is unchecked: the region keeps its geometry and is withheld.
+TEST(FootholdDepthCheck, AnOccludedFrontIsNotSeen) {
   const Camera c = camera();
   Scene scene;
   scene.plate = true;
   const cv::Mat depth = render(scene, c);
   // The plate hides part of the region (its pixels read nearer than the tread).
   const Checked r = check(stepEstimate(), depth, c);
-  expectSameRegion(r.before, r.after);
+  ASSERT_TRUE(r.before.usable());
+  EXPECT_EQ(r.after.status, FootholdStatus::kNotSeen);
+  ASSERT_TRUE(r.after.has_region);
+  for (int i = 0; i < 4; ++i) EXPECT_LT((r.before.region[i] - r.after.region[i]).norm(), 1e-9);
 }
 
-TEST(FootholdDepthCheck, HolesAreNoEvidence) {
+// Holes are no evidence against a region, but a region the depth cannot see at all is
+// unchecked: it keeps its geometry and is withheld.
+TEST(FootholdDepthCheck, ARegionLostInHolesIsNotSeen) {
   const Camera c = camera();
   cv::Mat depth = render(Scene(), c);
   // No depth over the image's middle rows (the tread, the ring in front of it and some floor).
   depth.rowRange(60, 200).setTo(0.0f);
   const Checked r = check(stepEstimate(), depth, c);
-  expectSameRegion(r.before, r.after);
-  // Holes over an overrun nosing hide it: nothing to trim, nothing refuted.
-  const Checked overrun = check(stepEstimate(kNosingX - 0.06), depth, c);
-  expectSameRegion(overrun.before, overrun.after);
+  ASSERT_TRUE(r.before.usable());
+  EXPECT_EQ(r.after.status, FootholdStatus::kNotSeen);
+  EXPECT_FALSE(r.after.usable());
+  ASSERT_TRUE(r.after.has_region);
+  for (int i = 0; i < 4; ++i) EXPECT_LT((r.before.region[i] - r.after.region[i]).norm(), 1e-9);
+  EXPECT_STREQ(footholdStatusName(r.after.status), "tread not seen by the depth");
+}
+
+TEST(FootholdDepthCheck, AFrontLostInHolesIsNotSeen) {
+  const Camera c = camera();
+  const cv::Mat full = render(Scene(), c);
+  // The region seen, everything in front of the nosing (the ring the front scan reads) a hole:
+  // the overrun cannot be measured, so the region is neither trimmed nor usable.
+  const Checked clean = check(stepEstimate(kNosingX - 0.06), full, c);
+  cv::Mat depth = full.clone();
+  const Eigen::Isometry3d camera_from_frame = c.frame_from_camera.inverse();
+  const Eigen::Vector3d nosing_in_camera = camera_from_frame * Eigen::Vector3d(kNosingX, 0, kRise);
+  const int nosing_row = static_cast<int>(
+      c.intrinsics.fy * nosing_in_camera.y() / nosing_in_camera.z() + c.intrinsics.cy);
+  depth.rowRange(nosing_row, depth.rows).setTo(0.0f);
+  const Checked r = check(stepEstimate(kNosingX - 0.06), depth, c);
+  ASSERT_TRUE(clean.after.usable());
+  EXPECT_GT(frontX(clean.after), frontX(clean.before));
+  EXPECT_EQ(r.after.status, FootholdStatus::kNotSeen);
+  ASSERT_TRUE(r.after.has_region);
+  for (int i = 0; i < 4; ++i) EXPECT_LT((r.before.region[i] - r.after.region[i]).norm(), 1e-9);
+}
+
+// A camera level with the tread sees none of it (the riser above hides it): unchecked.
+TEST(FootholdDepthCheck, ATreadLevelWithTheCameraIsNotSeen) {
+  Camera c = camera();
+  c.frame_from_camera.translation().z() = kRise + 0.01;
+  const Checked r = check(stepEstimate(), render(Scene(), c), c);
+  ASSERT_TRUE(r.before.usable());
+  EXPECT_EQ(r.after.status, FootholdStatus::kNotSeen);
 }
 
 TEST(FootholdDepthCheck, WithholdsARegionThatTheDepthSeesPast) {
