@@ -1,5 +1,6 @@
 #include "stairnet/synth/domain_randomization.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "stairnet/synth/randomized_appearance.hpp"
@@ -65,6 +66,34 @@ DomainRandomization styleNamed(const std::string& name) {
     return style;
   }
   throw std::invalid_argument("style '" + name + "' is not train or heldout");
+}
+
+void sampleFlightVariants(SeededRandom& random, const DomainRandomization& style,
+                          StairShape& stair) {
+  // Every draw happens whatever is chosen, so each variant's choice is independent of the other.
+  const bool open = random.chance(style.open_risers);
+  const double thickness = random.uniform(style.min_tread_thickness, style.max_tread_thickness);
+  const double inset = random.uniform(0.0, std::min(0.25, 0.2 * stair.width));
+  const double stringer_width = random.uniform(0.04, 0.1);
+  const double stringer_depth = random.uniform(0.15, 0.3);
+  const bool landing = random.chance(style.mid_landing);
+  const double landing_depth =
+      random.uniform(style.min_mid_landing_depth, style.max_mid_landing_depth);
+  const double after = random.uniform01();
+  if (open && stair.step_count >= 2) {
+    stair.open_risers = true;
+    stair.nosing = 0.0;
+    stair.nosing_thickness = thickness;
+    stair.stringer_inset = inset;
+    stair.stringer_width = stringer_width;
+    stair.stringer_depth = stringer_depth;
+  }
+  if (landing && stair.step_count >= 4) {
+    // Step 2..N-2: at least one step below it, and one above it before the upper landing.
+    const int choices = stair.step_count - 3;
+    stair.mid_landing_step = 2 + std::min(choices - 1, static_cast<int>(after * choices));
+    stair.mid_landing_depth = landing_depth;
+  }
 }
 
 PosePreset drawPosePreset(SeededRandom& random, const DomainRandomization& style) {
@@ -133,6 +162,8 @@ SceneParameters sampleRandomizedScene(std::uint64_t seed, const PinholeIntrinsic
   scene.style = style.name;
   scene.pose = posePresetName(preset);
   if (outdoor) makeOutdoor(random, scene);
+  SeededRandom variants(deriveSeed(seed, 0, 33));
+  sampleFlightVariants(variants, style, scene.stair);
   sampleRandomizedAppearance(random, style, outdoor, scene.appearance);
   sampleDepthArtefacts(random, style, scene.appearance);
   if (random.chance(style.handrail)) addHandrails(random, style, scene);

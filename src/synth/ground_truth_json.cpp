@@ -85,6 +85,18 @@ void writeStairGeometry(JsonWriter& json, const StairGeometry& geometry) {
   json.key("lower_floor_depth").value(shape.lower_floor_depth);
   json.key("side_walls").value(shape.side_walls);
   json.key("slope_deg").value(std::atan2(shape.rise, shape.run) * 180.0 / M_PI);
+  // Domain randomization's flight variants, only when drawn (the base sampler's files stay).
+  if (shape.open_risers) {
+    json.key("open_risers").value(true);
+    json.key("tread_thickness").value(shape.nosing_thickness);
+    json.key("stringer_inset").value(shape.stringer_inset);
+    json.key("stringer_size")
+        .numbers(std::vector<double>{shape.stringer_width, shape.stringer_depth});
+  }
+  if (shape.mid_landing_step > 0) {
+    json.key("mid_landing_step").value(shape.mid_landing_step);
+    json.key("mid_landing_depth").value(shape.mid_landing_depth);
+  }
   json.key("world_from_stair");
   writePose(json, geometry.world_from_stair);
   json.key("steps").beginArray();
@@ -92,6 +104,8 @@ void writeStairGeometry(JsonWriter& json, const StairGeometry& geometry) {
     json.beginObject();
     json.key("index").value(step.index);
     json.key("is_landing").value(step.index == shape.step_count);
+    if (step.index == shape.mid_landing_step) json.key("is_mid_landing").value(true);
+    if (step.open_riser) json.key("open_riser").value(true);
     json.key("tread_depth").value(step.tread_depth);
     const double riser_range[2] = {step.riser_bottom, step.riser_top};
     json.key("riser_z_range_stair").numbers(riser_range, 2);
@@ -101,16 +115,20 @@ void writeStairGeometry(JsonWriter& json, const StairGeometry& geometry) {
     writePlane(json, step.tread);
     json.key("nosing_stair");
     writeSegment(json, step.nosing);
-    json.key("concave_stair");
-    writeSegment(json, step.concave);
+    if (!step.open_riser) {
+      json.key("concave_stair");
+      writeSegment(json, step.concave);
+    }
     json.key("riser_plane_world");
     writePlane(json, transformPlane(step.riser, geometry.world_from_stair));
     json.key("tread_plane_world");
     writePlane(json, transformPlane(step.tread, geometry.world_from_stair));
     json.key("nosing_world");
     writeSegment(json, transformSegment(step.nosing, geometry.world_from_stair));
-    json.key("concave_world");
-    writeSegment(json, transformSegment(step.concave, geometry.world_from_stair));
+    if (!step.open_riser) {
+      json.key("concave_world");
+      writeSegment(json, transformSegment(step.concave, geometry.world_from_stair));
+    }
     if (shape.nosing > 0.0) {
       json.key("nosing_face_plane_stair");
       writePlane(json, step.nosing_face);

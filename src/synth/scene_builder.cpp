@@ -3,26 +3,13 @@
 
 #include "stairnet/synth/scene.hpp"
 
+#include "stairnet/synth/open_riser_flight.hpp"
+#include "stairnet/synth/scene_faces.hpp"
+
 namespace stairnet {
 namespace synth {
 
 namespace {
-
-// The rectangle corner, corner + a, corner + a + b, corner + b; its normal is a x b.
-void addRectangle(std::vector<Face>& faces, const Eigen::Vector3d& corner, const Eigen::Vector3d& a,
-                  const Eigen::Vector3d& b, SurfaceClass surface, int step, MaterialSlot material) {
-  if (a.squaredNorm() <= 0.0 || b.squaredNorm() <= 0.0) return;
-  Face face;
-  face.corners = {corner, corner + a, corner + a + b, corner + b};
-  face.normal = a.cross(b).normalized();
-  face.offset = face.normal.dot(corner);
-  face.u_axis = a.normalized();
-  face.v_axis = b.normalized();
-  face.surface = surface;
-  face.step = static_cast<std::uint8_t>(step);
-  face.material = material;
-  faces.push_back(face);
-}
 
 // A box standing on z = bottom: four sides and the top (the bottom is never seen).
 void addBox(std::vector<Face>& faces, const Eigen::Vector3d& bottom_center,
@@ -43,25 +30,12 @@ void addBox(std::vector<Face>& faces, const Eigen::Vector3d& bottom_center,
   addRectangle(faces, base[0] + up, base[1] - base[0], base[3] - base[0], kBackground, 0, material);
 }
 
-// A box of any orientation (all six faces: a slanted handrail is seen from below too).
-void addOrientedBox(std::vector<Face>& faces, const Occluder& box) {
-  const Eigen::Matrix3d rotation =
-      (Eigen::AngleAxisd(box.yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
-       Eigen::AngleAxisd(box.pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()))
-          .toRotationMatrix();
-  const Eigen::Vector3d x = rotation.col(0) * box.size.x(), y = rotation.col(1) * box.size.y();
-  const Eigen::Vector3d z = rotation.col(2) * box.size.z();
-  const Eigen::Vector3d low = box.center - 0.5 * (x + y + z);  // corner at -x -y -z
+// An occluder (a leg, a shoe, a rail) in its material.
+void addOccluder(std::vector<Face>& faces, const Occluder& box) {
   const MaterialSlot material = box.kind == OccluderKind::kPerson ? kPersonMaterial
                                 : box.kind == OccluderKind::kShoe ? kShoeMaterial
                                                                   : kRailMaterial;
-  // Each face's normal (a x b) points out of the box.
-  addRectangle(faces, low, y, x, kBackground, 0, material);      // -z
-  addRectangle(faces, low + z, x, y, kBackground, 0, material);  // +z
-  addRectangle(faces, low, x, z, kBackground, 0, material);      // -y
-  addRectangle(faces, low + y, z, x, kBackground, 0, material);  // +y
-  addRectangle(faces, low, z, y, kBackground, 0, material);      // -x
-  addRectangle(faces, low + x, y, z, kBackground, 0, material);  // +x
+  addOrientedBox(faces, box.center, box.size, box.yaw_deg, box.pitch_deg, material);
 }
 
 // Trims the face added last, if one was added since `count` faces.
@@ -95,6 +69,10 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
   faces.clear();
   const Eigen::Vector3d across(0, -width, 0);  // left (+y) to right, along a step
   for (int k = 1; k <= steps; ++k) {
+    if (!layout.hasRiser(k)) {
+      addOpenTread(faces, shape, look, k);
+      continue;
+    }
     const double top = layout.treadHeight(k);
     const double riser_x = layout.riserX(k);
     const double nosing_x = layout.nosingX(k);
@@ -145,6 +123,8 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
     }
   }
 
+  if (shape.open_risers) addOpenFlightSupports(faces, shape);
+
   // The room: floor, ceiling, side walls and the two end walls.
   const double room_half = half_width + (shape.side_walls ? 0.0 : parameters.side_clearance);
   const double room_width = 2.0 * room_half;
@@ -185,7 +165,7 @@ void buildScene(const SceneParameters& parameters, const Eigen::Isometry3d& worl
   for (const BoxSpec& box : extra.furniture) {
     addBox(faces, box.bottom_center, box.size, box.yaw_deg * M_PI / 180.0, kBoxMaterial);
   }
-  for (const Occluder& occluder : parameters.occluders) addOrientedBox(faces, occluder);
+  for (const Occluder& occluder : parameters.occluders) addOccluder(faces, occluder);
   if (extra.ramp_deg > 0.0) {
     // The ramp across the room, then a level top to the far wall (its front face, towards the
     // camera, is where the level top ends above the floor: none, the ramp meets the floor).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "stairnet/synth/camera_view.hpp"
 #include "stairnet/synth/stair_geometry.hpp"
@@ -30,6 +31,19 @@ void addFootAndLeg(SceneParameters& scene, double x, double y, double floor, dou
   const Eigen::Vector2d heel = Eigen::Vector2d(x, y) - 0.07 * along;
   addBox(scene, OccluderKind::kPerson, {heel.x(), heel.y(), 0.5 * (bottom + hip)},
          {shin, shin * 0.95, hip - bottom}, yaw_deg);
+}
+
+// Height of the line through the nosings at x (stair frame): level over a mid-flight landing.
+double nosingLineZ(const StairShape& shape, double x) {
+  const double slope = shape.rise / shape.run;
+  const int landing = shape.mid_landing_step;
+  if (landing <= 0) return x * slope;
+  const StairLayout layout(shape);
+  const double level_start = layout.nosingX(landing);
+  const double level_end = layout.nosingX(landing + 1) - shape.run;
+  if (x <= level_start) return x * slope;
+  if (x <= level_end) return layout.treadHeight(landing);
+  return layout.treadHeight(landing) + (x - level_end) * slope;
 }
 
 }  // namespace
@@ -75,12 +89,24 @@ void addHandrails(SeededRandom& random, const DomainRandomization& style, SceneP
   for (const double side : {1.0, -1.0}) {
     if ((sides == 0 && side < 0.0) || (sides == 1 && side > 0.0)) continue;
     const double y = side * (layout.halfWidth() - inset);
-    // Along the nosing line from just before step 1 to the top nosing, then level on the landing.
+    // Along the nosing line from just before step 1 to the top nosing (level over a mid-flight
+    // landing), then level on the landing.
     const double x0 = -0.15, x1 = layout.nosingX(top);
     const double z0 = x0 * slope + height, z1 = layout.treadHeight(top) + height;
-    const double length = std::hypot(x1 - x0, z1 - z0);
-    addBox(scene, OccluderKind::kRail, {0.5 * (x0 + x1), y, 0.5 * (z0 + z1)},
-           {length + 0.5 * thickness, thickness, thickness}, 0.0, -std::atan(slope) * kDegrees);
+    std::vector<double> bends = {x0, x1};
+    if (shape.mid_landing_step > 0) {
+      const int landing = shape.mid_landing_step;
+      bends = {x0, layout.nosingX(landing), layout.nosingX(landing + 1) - shape.run, x1};
+    }
+    for (std::size_t i = 0; i + 1 < bends.size(); ++i) {
+      const double xa = bends[i], xb = bends[i + 1];
+      const double za = i == 0 ? z0 : nosingLineZ(shape, xa) + height;
+      const double zb = i + 2 == bends.size() ? z1 : nosingLineZ(shape, xb) + height;
+      const bool level_part = i % 2 == 1;  // the part over the mid-flight landing
+      addBox(scene, OccluderKind::kRail, {0.5 * (xa + xb), y, 0.5 * (za + zb)},
+             {std::hypot(xb - xa, zb - za) + 0.5 * thickness, thickness, thickness}, 0.0,
+             level_part ? 0.0 : -std::atan(slope) * kDegrees);
+    }
     const double level = std::min(1.0, shape.landing_depth - 0.1);
     if (level > 0.1) {
       addBox(scene, OccluderKind::kRail, {x1 + 0.5 * level, y, z1}, {level, thickness, thickness});
@@ -89,7 +115,7 @@ void addHandrails(SeededRandom& random, const DomainRandomization& style, SceneP
     for (int k = 1; k < top; ++k) {
       const double x = layout.nosingX(k) + 0.5 * shape.run;
       const double bottom = layout.treadHeight(k);
-      const double rail = x * slope + height - 0.5 * thickness;
+      const double rail = nosingLineZ(shape, x) + height - 0.5 * thickness;
       addBox(scene, OccluderKind::kRail, {x, y, 0.5 * (bottom + rail)},
              {baluster, baluster, rail - bottom});
     }

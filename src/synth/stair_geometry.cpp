@@ -31,8 +31,9 @@ void makeStairGeometry(const StairShape& shape, StairDirection direction,
     const double bottom = layout.treadHeight(k - 1);
     step.concave = {{layout.riserX(k), half_width, bottom},
                     {layout.riserX(k), -half_width, bottom}};
-    step.riser_bottom = bottom;
-    step.riser_top = layout.riserTop(k);
+    step.open_riser = !layout.hasRiser(k);
+    step.riser_bottom = step.open_riser ? top - layout.boardThickness(k) : bottom;
+    step.riser_top = step.open_riser ? top : layout.riserTop(k);
     step.tread_depth = layout.treadEndX(k) - layout.nosingX(k);
   }
 }

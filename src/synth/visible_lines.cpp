@@ -149,6 +149,7 @@ void extractVisibleLines(const StairGeometry& geometry, const CameraView& view,
   for (const StepGeometry& step : geometry.steps) {
     addVisiblePieces(step.nosing, LineType::kConvex, step.index, camera_from_stair, view, depth,
                      step_mask, settings, lines);
+    if (step.open_riser) continue;  // no riser, so no inner corner at its foot
     addVisiblePieces(step.concave, LineType::kConcave, step.index, camera_from_stair, view, depth,
                      step_mask, settings, lines);
   }

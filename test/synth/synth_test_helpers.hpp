@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "stairnet/synth/scene.hpp"
+#include "stairnet/synth/scene_faces.hpp"
 
 namespace stairnet {
 namespace synth {
@@ -47,16 +49,9 @@ inline std::string readFile(const std::string& path) {
 inline Face rectangleFace(const Eigen::Vector3d& corner, const Eigen::Vector3d& a,
                           const Eigen::Vector3d& b, SurfaceClass surface = kBackground,
                           int step = 0) {
-  Face face;
-  face.corners = {corner, corner + a, corner + a + b, corner + b};
-  face.normal = a.cross(b).normalized();
-  face.offset = face.normal.dot(corner);
-  face.u_axis = a.normalized();
-  face.v_axis = b.normalized();
-  face.surface = surface;
-  face.step = static_cast<std::uint8_t>(step);
-  face.material = kWallMaterial;
-  return face;
+  std::vector<Face> faces;
+  addRectangle(faces, corner, a, b, surface, step, kWallMaterial);
+  return faces.at(0);
 }
 
 // A camera at the stair-frame origin looking along +x (optical z = stair x), no tilt.

@@ -54,6 +54,13 @@ struct DomainRandomization {
   double balusters = 0.6;  // of handrails over open sides: balusters on the treads
   double people = 0.25;    // a person on the flight, one foot on a tread
   double own_feet = 0.5;   // person and top-down poses: the camera holder's feet in view
+  // Flight variants (StairShape), from a random stream of their own so that the other draws
+  // stay as they were: open risers (tread boards on stringers, seen through) and a mid-flight
+  // landing after 2..N-2 steps in flights of at least 4 steps.
+  double open_risers = 0.15;
+  double min_tread_thickness = 0.03, max_tread_thickness = 0.06;
+  double mid_landing = 0.15;
+  double min_mid_landing_depth = 0.9, max_mid_landing_depth = 1.5;
 
   // Materials.
   double nosing_strip = 0.20;      // rubber strips along the nosings
@@ -90,6 +97,11 @@ DomainRandomization styleNamed(const std::string& name);
 SceneParameters sampleRandomizedScene(std::uint64_t seed, const PinholeIntrinsics& intrinsics,
                                       const DomainRandomization& style,
                                       const SceneRanges& base = {});
+
+// The style's flight variants on a sampled flight: open risers (no overhang, boards of
+// min..max_tread_thickness, stringers) and a mid-flight landing, each with its probability.
+void sampleFlightVariants(SeededRandom& random, const DomainRandomization& style,
+                          StairShape& stair);
 
 // A pose preset drawn with the style's weights.
 PosePreset drawPosePreset(SeededRandom& random, const DomainRandomization& style);

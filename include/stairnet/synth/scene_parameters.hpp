@@ -43,8 +43,9 @@ const char* lightingName(LightingLevel level);
 
 // A straight flight in the stair frame (x horizontal up the flight, y to the left, z up, origin
 // at the centre of step 1's nosing). Step k (1-based) has its nosing at x = (k-1)*run,
-// z = (k-1)*rise; its riser is the vertical face below that nosing, set back by `nosing`; its
-// tread is the horizontal face behind the nosing. The top of step N is the upper landing.
+// z = (k-1)*rise (after a mid-flight landing, x moves on by its depth minus run: StairLayout);
+// its riser is the vertical face below that nosing, set back by `nosing`; its tread is the
+// horizontal face behind the nosing. The top of step N is the upper landing.
 struct StairShape {
   int step_count = 5;
   double rise = 0.17;
@@ -58,6 +59,17 @@ struct StairShape {
   // 1's nosing; each ends at a wall (the camera side is open).
   double landing_depth = 1.5;
   double lower_floor_depth = 4.0;
+  // Open risers (domain randomization only): steps 1..N-1 have no riser board, so what lies
+  // under and behind the flight shows between the treads. Each of their treads is a board
+  // nosing_thickness thick (no overhang) on two stringers, beams under the treads
+  // stringer_inset from the flight's sides; the upper floor's edge (riser N) stays closed.
+  bool open_risers = false;
+  double stringer_inset = 0.1;
+  double stringer_width = 0.05, stringer_depth = 0.25;
+  // A mid-flight landing (domain randomization only): step mid_landing_step's tread
+  // (1 < k < N - 1) is mid_landing_depth deep instead of run; 0 = none.
+  int mid_landing_step = 0;
+  double mid_landing_depth = 0.0;
 };
 
 struct MaterialSpec {
