@@ -240,6 +240,39 @@ TEST(FlightVariants, SwitchedOffTheRestOfTheSceneIsUnchanged) {
   }
 }
 
+// FNV-1a over the class and step masks and the lines' endpoints (to 1/100 px).
+std::uint64_t labelHash(const SyntheticFrame& frame) {
+  std::uint64_t hash = 1469598103934665603ull;
+  const auto add = [&hash](std::uint64_t byte) { hash = (hash ^ byte) * 1099511628211ull; };
+  for (const cv::Mat* mask : {&frame.class_mask, &frame.step_mask}) {
+    for (int v = 0; v < mask->rows; ++v) {
+      for (int u = 0; u < mask->cols; ++u) add(mask->at<std::uint8_t>(v, u));
+    }
+  }
+  for (const GroundTruthLine& line : frame.lines) {
+    for (const float value :
+         {line.line.start.x, line.line.start.y, line.line.end.x, line.line.end.y}) {
+      add(static_cast<std::uint64_t>(std::lround(value * 100.0f)));
+    }
+  }
+  return hash;
+}
+
+// The base sampler's frames (make eval, default datasets, sequences) are those rendered before
+// the flight variants existed: labels pinned by hash. A deliberate change to the base scenes
+// updates these numbers (and says so in its commit).
+TEST(FlightVariants, BaseSamplerFramesAreUnchanged) {
+  FrameGenerator generator;
+  SyntheticFrame frame;
+  // From the generator before the variants (identical `stairnet_synth frame` files).
+  const std::uint64_t expected[] = {6674729441268489102ull, 1062768747870403802ull,
+                                    15060781372559753347ull, 1225978043227067811ull};
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    generator.generate(seed, d435iColorIntrinsics({320, 240}), frame);
+    EXPECT_EQ(labelHash(frame), expected[seed]) << "seed " << seed;
+  }
+}
+
 }  // namespace
 }  // namespace synth
 }  // namespace stairnet

@@ -92,8 +92,9 @@ struct DomainRandomization {
 DomainRandomization styleNamed(const std::string& name);
 
 // A stair scene with domain randomization: pose preset and flight (wide, narrow, base) by the
-// weights, sampleScene with those ranges (`base` for the rest), then the randomized look,
-// people and handrails. Deterministic per seed.
+// weights, sampleScene with those ranges (`base` for the rest), then the flight variants
+// (open risers, a mid-flight landing), the randomized look, people and handrails.
+// Deterministic per seed.
 SceneParameters sampleRandomizedScene(std::uint64_t seed, const PinholeIntrinsics& intrinsics,
                                       const DomainRandomization& style,
                                       const SceneRanges& base = {});
