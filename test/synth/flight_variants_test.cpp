@@ -1,12 +1,14 @@
 // Domain randomization's flight variants (StairShape::open_risers, mid_landing_step): open risers
 // show what is behind the flight between the treads, with no riser and no concave line there;
 // a mid-flight landing moves the steps above it and keeps treads, lines and layout consistent.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "stairnet/synth/domain_randomization.hpp"
 #include "stairnet/synth/frame_generator.hpp"
+#include "stairnet/synth/scene_occluders.hpp"
 #include "stairnet/synth/scene_sampler.hpp"
 
 namespace stairnet {
@@ -177,6 +179,41 @@ TEST(FlightVariants, MidFlightLandingMovesTheStepsAboveIt) {
     EXPECT_EQ(convex[k], 1) << "step " << k;
     EXPECT_EQ(concave[k], 1) << "step " << k;
   }
+}
+
+// Handrails keep their height over the nosing line, which runs level over a mid-flight landing
+// (at its height) and rises again with the steps above it.
+TEST(FlightVariants, HandrailsRunLevelOverAMidFlightLanding) {
+  SceneParameters scene = sixSteps(false, 3);
+  const StairShape& shape = scene.stair;
+  const StairLayout layout(shape);
+  const double slope = shape.rise / shape.run, landing_z = layout.treadHeight(3);
+  const auto nosing_line = [&](double x) {
+    const double upper = layout.treadHeight(4) + (x - layout.nosingX(4)) * slope;
+    return std::min(x * slope, std::max(landing_z, upper));
+  };
+  SeededRandom random(5);
+  addHandrails(random, DomainRandomization(), scene);
+  double lowest = 1e9, highest = -1e9;
+  int samples = 0;
+  for (const Occluder& box : scene.occluders) {
+    if (box.kind != OccluderKind::kRail || box.size.x() < 0.3) continue;  // posts, balusters
+    const double pitch = box.pitch_deg * M_PI / 180.0;
+    const Eigen::Vector3d axis(std::cos(pitch), 0.0, -std::sin(pitch));
+    for (int i = 0; i <= 20; ++i) {
+      // The middle 90 %: rails overlap a little at their bends.
+      const Eigen::Vector3d p = box.center + (0.9 * i / 20.0 - 0.45) * box.size.x() * axis;
+      if (p.x() > layout.nosingX(shape.step_count)) continue;  // the top landing's level part
+      const double above = p.z() - nosing_line(p.x());
+      lowest = std::min(lowest, above);
+      highest = std::max(highest, above);
+      ++samples;
+    }
+  }
+  EXPECT_GT(samples, 40);
+  EXPECT_LT(highest - lowest, 0.002);
+  EXPECT_GE(lowest, 0.8);
+  EXPECT_LE(highest, 1.0);
 }
 
 TEST(FlightVariants, TrainStyleDrawsThemWithinTheirRangesAndTheBaseSamplerNever) {
