@@ -20,9 +20,9 @@ namespace stairnet {
 //   the other way, or has fewer steps; otherwise the network's stands. A step of the chosen
 //   stair that the other source found too (its nosing within a sixth of a step) is kBoth.
 //   The network's stair lines refine the nosings of either.
-// With depth (depth or fused) and no step found, the floor ending at a drop in the depth is a
-// drop-off (StairEstimate::drop_off, DropOffDetector): a descending flight whose steps are out
-// of view.
+// With any source, depth, known gravity and no step found, the floor ending at a drop in the
+// depth is a drop-off (StairEstimate::drop_off, DropOffDetector): a descending flight whose
+// steps are out of view.
 // One per thread; buffers are kept between frames.
 class StairModelFusion {
  public:

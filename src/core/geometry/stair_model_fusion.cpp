@@ -164,6 +164,8 @@ void StairModelFusion::estimate(const StairObservation& observation, StairEstima
     depth_labels_.release();
     depth_estimate_.clear();
     estimate = network_estimate_;
+    // The drop-off needs the depth alone: a landing's edge shows no step to the network.
+    if (observation.depth && !observation.depth->empty()) findDropOff(observation, estimate);
     return;
   }
   StairObservation depth_observation = observation;
@@ -205,10 +207,17 @@ void StairModelFusion::estimate(const StairObservation& observation, StairEstima
 }
 
 void StairModelFusion::findDropOff(const StairObservation& observation, StairEstimate& estimate) {
-  if (estimate.detected && estimate.step_count > 0) return;
+  const bool steps = estimate.detected && estimate.step_count > 0;
+  if (steps && estimate.step_count > kMaxUnconfirmedSteps) return;
+  if (!observation.gravity_aligned) return;  // a level floor needs the true up
   const Eigen::Vector3d up = -observation.gravity.normalized();
-  if (!drop_off_detector_.detect(depth_labels_, *observation.depth, observation.intrinsics,
+  if (!drop_off_detector_.detect(*observation.depth, observation.intrinsics,
                                  observation.target_from_camera, up, drop_off_)) {
+    return;
+  }
+  // A short stair stands unless the floor runs on level past all its steps.
+  if (steps && !stairLiesBeforeDropOff(estimate, drop_off_, observation.target_from_camera)) {
+    drop_off_ = DropOff();
     return;
   }
   estimate.gravity_aligned = observation.gravity_aligned;

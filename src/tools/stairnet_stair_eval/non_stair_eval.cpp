@@ -109,7 +109,12 @@ NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_co
     const std::uint64_t scene_seed =
         synth::deriveSeed(seed, static_cast<std::uint64_t>(i), kTopEdgeStream);
     renderScene(synth::sampleScene(scene_seed, intrinsics, far_descending), generator, frame);
-    if (synth::visibleSteps(frame, 400).size() > 1) continue;
+    const std::vector<int> visible = synth::visibleSteps(frame, 400);
+    if (visible.size() > 1) continue;
+    if (visible.empty()) {
+      ++results.no_edge_scenes;
+      continue;
+    }
     ++results.top_edge_scenes;
     const double distance = frame.parameters.camera.distance;
     scoreSources(frame, intrinsics, pipeline, fusions, detection, results,
@@ -128,9 +133,10 @@ void printTopEdgeResults(const NonStairResults& results) {
     if (!results.evaluated[s] || results.top_edge_scenes == 0) continue;
     std::printf(
         "drop-off %s: %.1f %% of %d far descending views showing only the top edge "
-        "(descending, edge distance within 5 cm)\n",
+        "(descending, edge distance within 5 cm; %d more show no edge, not scored)\n",
         surfaceSourceName(kEvaluatedSources[s]),
-        100.0 * results.drop_offs_right[s] / results.top_edge_scenes, results.top_edge_scenes);
+        100.0 * results.drop_offs_right[s] / results.top_edge_scenes, results.top_edge_scenes,
+        results.no_edge_scenes);
   }
 }
 
@@ -174,7 +180,8 @@ void printNonStairResults(const NonStairResults& results) {
 void writeNonStairJson(std::ostream& out, const NonStairResults& results) {
   out << "  \"non_stair\": {\"scenes\": " << results.non_stair_scenes
       << ", \"single_step_scenes\": " << results.single_step_scenes
-      << ", \"top_edge_scenes\": " << results.top_edge_scenes;
+      << ", \"top_edge_scenes\": " << results.top_edge_scenes
+      << ", \"no_edge_scenes\": " << results.no_edge_scenes;
   for (std::size_t s = 0; s < kEvaluatedSources.size(); ++s) {
     if (!results.evaluated[s]) continue;
     const char* name = surfaceSourceName(kEvaluatedSources[s]);

@@ -59,17 +59,19 @@ std::array<std::vector<Row>, 3> printSourceTables(const SourceResults& results) 
                   1e3 * row.rise.p95, 1e3 * row.run.median, 1e3 * row.run.p95,
                   percent(row.direction_right, row.detected));
     }
-    // Frames with at most the top edge in view: a drop-off, descending, its edge (the stair
-    // frame's origin) within 5 cm of the true top nosing.
-    int drop_offs = 0;
+    // Frames with only the top edge in view: a drop-off, descending, its edge (the stair frame's
+    // origin) within 5 cm of the true top nosing. Those showing no edge cannot have one.
+    int drop_offs = 0, top_edge = 0;
     for (const FrameResult& f : descending_edge) {
+      if (f.gt_visible_steps != 1) continue;
+      ++top_edge;
       drop_offs += f.detected && f.steps == 0 && f.direction_right && f.nosing_error <= 0.05;
     }
     std::printf(
-        "drop-off %s: %.1f %% of %zu frames with only the top edge (descending, edge "
-        "within 5 cm)\n",
-        surfaceSourceName(kEvaluatedSources[s]),
-        percent(drop_offs, static_cast<int>(descending_edge.size())), descending_edge.size());
+        "drop-off %s: %.1f %% of %d frames with only the top edge (descending, edge "
+        "within 5 cm; %d more show no edge, not scored)\n",
+        surfaceSourceName(kEvaluatedSources[s]), percent(drop_offs, top_edge), top_edge,
+        static_cast<int>(descending_edge.size()) - top_edge);
   }
   return tables;
 }

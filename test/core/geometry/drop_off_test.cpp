@@ -1,6 +1,6 @@
 // DropOffDetector through StairModelFusion: descending flights seen from their landing so far
-// back that only the landing's edge is in view (generated, D435i-like depth), a flat floor (no
-// drop-off) and the drop-off estimate's fields.
+// back that only the landing's edge is in view (generated, D435i-like depth), with each surface
+// source; scenes without a stair (no drop-off) and the drop-off estimate's fields.
 
 #include <cmath>
 #include <cstdio>
@@ -39,20 +39,24 @@ StairEstimate depthOnly(const synth::SyntheticFrame& frame, StairModelFusion& fu
   return estimate;
 }
 
-TEST(DropOff, OnlyTheTopEdgeInViewIsADescendingDropOffAtTheEdge) {
+// Every source runs the drop-off from the depth: the network's masks show no step there.
+class DropOffBySource : public ::testing::TestWithParam<SurfaceSource> {};
+
+TEST_P(DropOffBySource, OnlyTheTopEdgeInViewIsADescendingDropOffAtTheEdge) {
   synth::SceneRanges far_descending;
   far_descending.probability_descending = 1.0;
   far_descending.min_distance = 2.0;
   far_descending.max_distance = 4.0;
   far_descending.max_descending_distance = 4.0;
   StairModelParams params;
-  params.surface_source = SurfaceSource::kFused;
+  params.surface_source = GetParam();
   StairModelFusion fusion(params);
   int frames = 0, reported = 0, right = 0;
   for (std::uint64_t i = 0; i < 40; ++i) {
     synth::SyntheticFrame frame;
     render(synth::sampleScene(synth::deriveSeed(5, i, 11), kIntrinsics, far_descending), frame);
-    if (synth::visibleSteps(frame, 400).size() > 1) continue;
+    // Only the top step (the landing) in view: its tread and its nosing line.
+    if (synth::visibleSteps(frame, 400).size() != 1) continue;
     ++frames;
     const StairEstimate estimate = depthOnly(frame, fusion);
     const double distance = frame.parameters.camera.distance;
@@ -76,10 +80,14 @@ TEST(DropOff, OnlyTheTopEdgeInViewIsADescendingDropOffAtTheEdge) {
   }
   std::printf("drop-offs: %d reported, %d with the edge within 5 cm, of %d top-edge frames\n",
               reported, right, frames);
-  // Measured (seed 5): see the printout; far below the 95 % the drop-off should reach.
+  // Measured (seed 5): 36 of 37 frames right with every source.
   ASSERT_GE(frames, 10);
-  EXPECT_GE(right, 0.1 * frames);
+  EXPECT_GE(right, 0.9 * frames);
 }
+
+INSTANTIATE_TEST_SUITE_P(Sources, DropOffBySource,
+                         ::testing::Values(SurfaceSource::kDepth, SurfaceSource::kNetwork,
+                                           SurfaceSource::kFused));
 
 TEST(DropOff, FloorsAndFurnitureAreNoDropOffs) {
   StairModelFusion fusion;
@@ -96,7 +104,7 @@ TEST(DropOff, FloorsAndFurnitureAreNoDropOffs) {
                   estimate.drop_off ? "drop-off" : "stair", estimate.step_count);
     }
   }
-  EXPECT_LE(drop_offs, 3);
+  EXPECT_LE(drop_offs, 1);  // measured: none
   EXPECT_LE(stairs, 3);
 }
 
