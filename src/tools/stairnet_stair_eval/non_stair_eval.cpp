@@ -49,6 +49,21 @@ void scoreSources(const synth::SyntheticFrame& frame, const PinholeIntrinsics& i
   }
 }
 
+// One line per stair found where there is none (or a single step missed): its steps' rise,
+// run, width and surfaces, to look at with --verbose.
+void printEstimate(const char* what, int index, const char* kind, std::size_t source,
+                   const StairEstimate& estimate) {
+  std::printf("%s %3d %-9s %-7s: %s %d steps dist %.2f", what, index, kind,
+              surfaceSourceName(kEvaluatedSources[source]),
+              estimate.detected ? stairDirectionName(estimate.direction) : "none",
+              estimate.step_count, estimate.distance_to_first_step);
+  for (const StairStepEstimate& step : estimate.steps) {
+    std::printf(" | rise %.3f run %.3f width %.2f %s%s", step.rise, step.run, step.width,
+                step.has_tread ? "T" : "", step.has_riser ? "R" : "");
+  }
+  std::printf("\n");
+}
+
 }  // namespace
 
 void runNetwork(Pipeline& pipeline, const cv::Mat& bgr, const cv::Mat& depth,
@@ -68,7 +83,8 @@ void runNetwork(Pipeline& pipeline, const cv::Mat& bgr, const cv::Mat& depth,
 NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_count,
                                        int single_step_count, int top_edge_count,
                                        Pipeline* pipeline,
-                                       std::vector<std::unique_ptr<StairModelFusion>>& fusions) {
+                                       std::vector<std::unique_ptr<StairModelFusion>>& fusions,
+                                       bool verbose) {
   NonStairResults results;
   const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
   synth::FrameGenerator generator;
@@ -87,6 +103,10 @@ NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_co
                    const bool false_stair = estimate.detected && estimate.step_count >= 1;
                    results.false_stairs[s] += false_stair;
                    results.false_stairs_by_kind[s][kind] += false_stair;
+                   if (verbose && false_stair) {
+                     printEstimate("false stair", i, synth::sceneKindName(parameters.kind), s,
+                                   estimate);
+                   }
                    results.false_drop_offs[s] += estimate.detected && estimate.drop_off;
                  });
   }
@@ -97,7 +117,9 @@ NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_co
     ++results.single_step_scenes;
     scoreSources(frame, intrinsics, pipeline, fusions, detection, results,
                  [&](std::size_t s, const StairEstimate& estimate) {
-                   results.single_found[s] += estimate.detected && estimate.step_count == 1;
+                   const bool found = estimate.detected && estimate.step_count == 1;
+                   results.single_found[s] += found;
+                   if (verbose && !found) printEstimate("single step", i, "missed", s, estimate);
                  });
   }
   synth::SceneRanges far_descending;

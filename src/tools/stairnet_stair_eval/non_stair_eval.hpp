@@ -41,11 +41,13 @@ struct NonStairResults {
 
 // Scenes i = 0..count-1 of stream 9 (non-stair), 10 (single steps) and 11 (descending views
 // from far back, of which those showing at most the top edge count) of `seed`. Without a
-// pipeline the network is blind (its sources are then not evaluated; depth still is).
+// pipeline the network is blind (its sources are then not evaluated; depth still is). Verbose:
+// a line per false stair and per single step missed.
 NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_count,
                                        int single_step_count, int top_edge_count,
                                        Pipeline* pipeline,
-                                       std::vector<std::unique_ptr<StairModelFusion>>& fusions);
+                                       std::vector<std::unique_ptr<StairModelFusion>>& fusions,
+                                       bool verbose = false);
 
 // "false stairs <source>: X % of N non-stair scenes" lines, and the single steps found.
 void printNonStairResults(const NonStairResults& results);

@@ -241,6 +241,12 @@ class StairEvaluation {
       Stopwatch source_watch;
       source_fusions_[s]->estimate(observation, estimate);
       sources_.seen[s].push_back(eval::compare(frame_, truth, estimate, source_watch.lap()));
+      if (options_.verbose) {
+        const eval::FrameResult& seen = sources_.seen[s].back();
+        std::printf("          source %s: det %d steps %d of %d dir %s\n",
+                    surfaceSourceName(eval::kEvaluatedSources[s]), seen.detected, seen.steps,
+                    seen.gt_visible_steps, stairDirectionName(estimate.direction));
+      }
       StairObservation blind = observation;
       blind.clouds = &blind_clouds_;
       blind.lines = nullptr;
@@ -360,7 +366,7 @@ int StairEvaluation::report() {
           ? eval::NonStairResults()
           : eval::evaluateNonStairScenes(
                 options_.seed, options_.non_stair, options_.single_steps, options_.top_edge,
-                network_ ? network_->pipeline() : nullptr, source_fusions_);
+                network_ ? network_->pipeline() : nullptr, source_fusions_, options_.verbose);
   eval::printNonStairResults(non_stair);
   if (!options_.json.empty()) writeJsonReport(gt_rows, net_rows, source_rows, non_stair);
   return pass ? 0 : 2;
