@@ -46,6 +46,10 @@ struct NormalPrior {
   double tilt(const Eigen::Vector3d& normal) const;
 };
 
+// A free fit whose flatness (PlaneFitResult::free_flatness) is below this is no plane: the depth
+// noise is as large as the surface's extent.
+constexpr double kMinFreeFitFlatness = 3.0;
+
 struct PlaneFitResult {
   bool valid = false;
   Plane plane;
@@ -73,7 +77,8 @@ struct PlaneFitResult {
   // the viewing rays into a fake plane that contains them: a free normal nearly perpendicular to
   // view_direction (the unit direction from the camera) is not trusted.
   bool plausible(const NormalPrior& prior, const Eigen::Vector3d& view_direction) const {
-    const bool free_fit_trusted = free_flatness >= 3.0 && residual_rms >= 1.5 * free_residual_rms &&
+    const bool free_fit_trusted = free_flatness >= kMinFreeFitFlatness &&
+                                  residual_rms >= 1.5 * free_residual_rms &&
                                   std::abs(free_normal.dot(view_direction)) >= 0.35;
     return prior.kind == NormalPrior::Kind::kNone || free_tilt_rad <= prior.max_angle_rad ||
            !free_fit_trusted;

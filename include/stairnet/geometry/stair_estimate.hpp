@@ -52,6 +52,14 @@ struct StairStepEstimate {
   Plane riser_plane;
   int tread_point_count = 0;
   int riser_point_count = 0;
+  // How far the tread's (riser's) own plane, fitted freely to its points, turns from level
+  // (vertical), degrees; NaN where the surface was not seen or its free fit is not defined
+  // (depth noise larger than the surface's extent). For the plausibility gate.
+  double tread_tilt_deg = kNotEstimated;
+  double riser_tilt_deg = kNotEstimated;
+  // The riser's seen height (its top edge down to its bottom edge); NaN where either edge is
+  // not the riser's own (the image border cuts it, or no riser).
+  double riser_height = kNotEstimated;
   // Height of the tread above the first nosing and nosing position along the climbing
   // direction from the first nosing (the stair frame's z and x), metres.
   double height = 0.0;

@@ -12,6 +12,7 @@
 #include "stairnet/geometry/flight_extension.hpp"
 #include "stairnet/geometry/orientation_relabel.hpp"
 #include "stairnet/geometry/stair_estimate.hpp"
+#include "stairnet/geometry/stair_plausibility.hpp"
 #include "stairnet/geometry/surface_segmentation.hpp"
 #include "stairnet/geometry/surface_source.hpp"
 #include "stairnet/stair_line.hpp"
@@ -126,6 +127,8 @@ struct StairModelDebug {
   int stride = 1;
   double segment_ms = 0.0;
   double model_ms = 0.0;
+  // Why the last frame's stair was refused (findImplausibility; kNone: it was not).
+  Implausibility implausibility = Implausibility::kNone;
 };
 
 // Per-step surfaces -> stair model, in the observation's target frame. One estimator per

@@ -12,6 +12,7 @@
 #include "stair_model/step_pairing.hpp"
 #include "stair_model/surface_measurement.hpp"
 #include "stair_model/types.hpp"
+#include "stairnet/geometry/stair_plausibility.hpp"
 #include "stairnet/stopwatch.hpp"
 
 namespace stairnet {
@@ -97,6 +98,7 @@ void StairModelEstimator::estimate(const StairObservation& observation, StairEst
   debug_.treads.clear();
   debug_.risers.clear();
   debug_.surfaces.clear();
+  debug_.implausibility = Implausibility::kNone;
   run(observation, estimate);
 }
 
@@ -162,6 +164,11 @@ void StairModelEstimator::buildModel(const StairObservation& observation, StairE
     input.target_from_camera = observation.target_from_camera;
     input.depth = observation.depth;
     s.extender.extend(input, estimate);
+  }
+  debug_.implausibility = findImplausibility(estimate, params_, !s.surfaces.risers.empty());
+  if (debug_.implausibility != Implausibility::kNone) {
+    estimate.clear();
+    estimate.gravity_aligned = observation.gravity_aligned;
   }
 }
 

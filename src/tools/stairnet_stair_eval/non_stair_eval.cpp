@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "stairnet/synth/camera_view.hpp"
 #include "stairnet/synth/frame_generator.hpp"
@@ -53,18 +54,29 @@ void scoreSources(const synth::SyntheticFrame& frame, const PinholeIntrinsics& i
 // run, width and surfaces, to look at with --verbose.
 void printEstimate(const char* what, int index, const char* kind, std::size_t source,
                    const StairEstimate& estimate) {
-  std::printf("%s %3d %-9s %-7s: %s %d steps dist %.2f", what, index, kind,
-              surfaceSourceName(kEvaluatedSources[source]),
-              estimate.detected ? stairDirectionName(estimate.direction) : "none",
-              estimate.step_count, estimate.distance_to_first_step);
-  for (const StairStepEstimate& step : estimate.steps) {
-    std::printf(" | rise %.3f run %.3f width %.2f %s%s", step.rise, step.run, step.width,
-                step.has_tread ? "T" : "", step.has_riser ? "R" : "");
-  }
-  std::printf("\n");
+  std::printf("%s %3d %-9s %-7s: %s\n", what, index, kind,
+              surfaceSourceName(kEvaluatedSources[source]), describeSteps(estimate).c_str());
 }
 
 }  // namespace
+
+std::string describeSteps(const StairEstimate& estimate) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, "%s %d steps dist %.2f",
+                estimate.detected ? stairDirectionName(estimate.direction) : "none",
+                estimate.step_count, estimate.distance_to_first_step);
+  std::string text = buffer;
+  for (const StairStepEstimate& step : estimate.steps) {
+    std::snprintf(buffer, sizeof buffer,
+                  " | rise %.3f run %.3f width %.2f %s%s [tread tilt %.1f deg %d pts, riser tilt "
+                  "%.1f deg %d pts height %.3f]",
+                  step.rise, step.run, step.width, step.has_tread ? "T" : "",
+                  step.has_riser ? "R" : "", step.tread_tilt_deg, step.tread_point_count,
+                  step.riser_tilt_deg, step.riser_point_count, step.riser_height);
+    text += buffer;
+  }
+  return text;
+}
 
 void runNetwork(Pipeline& pipeline, const cv::Mat& bgr, const cv::Mat& depth,
                 const PinholeIntrinsics& intrinsics, Detection& detection,
@@ -119,7 +131,9 @@ NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_co
                  [&](std::size_t s, const StairEstimate& estimate) {
                    const bool found = estimate.detected && estimate.step_count == 1;
                    results.single_found[s] += found;
-                   if (verbose && !found) printEstimate("single step", i, "missed", s, estimate);
+                   if (verbose) {
+                     printEstimate("single step", i, found ? "found" : "missed", s, estimate);
+                   }
                  });
   }
   synth::SceneRanges far_descending;

@@ -7,6 +7,7 @@
 #include <array>
 #include <memory>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "source_tables.hpp"
@@ -22,11 +23,14 @@ void runNetwork(Pipeline& pipeline, const cv::Mat& bgr, const cv::Mat& depth,
                 const PinholeIntrinsics& intrinsics, Detection& detection,
                 StairObservation& observation);
 
+// The estimate's direction, step count and each step's rise, run, width and surfaces.
+std::string describeSteps(const StairEstimate& estimate);
+
 struct NonStairResults {
   int non_stair_scenes = 0;
   int single_step_scenes = 0;
   // Per kEvaluatedSources entry.
-  std::array<int, 3> false_stairs{};     // non-stair scenes with a stair of >= 1 step
+  std::array<int, 3> false_stairs{};  // non-stair scenes with a stair of >= 1 step
   // The same per scene kind (synth::SceneKind: floor, ramp, furniture, wall, doorway).
   std::array<std::array<int, 6>, 3> false_stairs_by_kind{};
   std::array<int, 6> scenes_by_kind{};

@@ -218,6 +218,7 @@ class StairEvaluation {
           result.distance, result.gt_visible_steps, result.detected, result.steps,
           stairDirectionName(r.stair.direction), 1e3 * result.rise_error, 1e3 * result.run_error,
           1e3 * result.width_error, 1e3 * result.nosing_error, result.yaw_error_deg);
+      std::printf("          masks :: %s\n", eval::describeSteps(r.stair).c_str());
     }
     if (options_.only >= 0) {
       dumpScene(frame_, truth, r.stair, ground_truth_.stairModel().networkEstimator());
@@ -243,9 +244,10 @@ class StairEvaluation {
       sources_.seen[s].push_back(eval::compare(frame_, truth, estimate, source_watch.lap()));
       if (options_.verbose) {
         const eval::FrameResult& seen = sources_.seen[s].back();
-        std::printf("          source %s: det %d steps %d of %d dir %s\n",
+        std::printf("          source %s: det %d steps %d of %d dir %s :: %s\n",
                     surfaceSourceName(eval::kEvaluatedSources[s]), seen.detected, seen.steps,
-                    seen.gt_visible_steps, stairDirectionName(estimate.direction));
+                    seen.gt_visible_steps, stairDirectionName(estimate.direction),
+                    eval::describeSteps(estimate).c_str());
       }
       StairObservation blind = observation;
       blind.clouds = &blind_clouds_;

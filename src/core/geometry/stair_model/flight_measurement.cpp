@@ -100,6 +100,12 @@ void fillStepGeometry(const StairModelParams& params, const Axes& axes, const St
   }
 }
 
+// The free fit's tilt from the surface's orientation, degrees; NaN where the depth noise is
+// larger than the surface's extent (its free normal means nothing).
+double freeTiltDeg(const PlaneFitResult& fit) {
+  return fit.free_flatness >= kMinFreeFitFlatness ? fit.free_tilt_rad / kDegree : kNotEstimated;
+}
+
 // The step's tread and riser planes and point counts; their inlier ratios add to inlier_sum
 // (one per surface in `surfaces_seen`).
 void fillStepSurfaces(const StairModelParams& params, const MeasuredSurfaces& surfaces,
@@ -110,6 +116,7 @@ void fillStepSurfaces(const StairModelParams& params, const MeasuredSurfaces& su
     out.has_tread = true;
     out.tread_plane = tread.fit.plane;
     out.tread_point_count = tread.point_count;
+    out.tread_tilt_deg = freeTiltDeg(tread.fit);
     if (tread.high_edge.valid) out.visible_depth = tread.high_edge.value - step.nosing_x;
     if (!run_known && tread.high_edge.valid) {
       out.back_stddev = std::hypot(finiteOr(tread.high_edge.stddev, 0.0), params.min_stddev);
@@ -124,6 +131,10 @@ void fillStepSurfaces(const StairModelParams& params, const MeasuredSurfaces& su
     out.has_riser = true;
     out.riser_plane = riser.fit.plane;
     out.riser_point_count = riser.point_count;
+    out.riser_tilt_deg = freeTiltDeg(riser.fit);
+    if (riser.low_edge.real() && riser.high_edge.real()) {
+      out.riser_height = riser.high_edge.value - riser.low_edge.value;
+    }
     estimate.riser_point_count += riser.point_count;
     inlier_sum += static_cast<double>(riser.fit.inlier_count) / std::max(1, riser.point_count);
     ++surfaces_seen;

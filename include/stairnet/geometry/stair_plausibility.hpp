@@ -1,0 +1,40 @@
+#pragma once
+
+#include "stairnet/geometry/stair_estimate.hpp"
+
+namespace stairnet {
+
+struct StairModelParams;
+
+// The geometric plausibility gate every stair estimate passes, whatever surfaces it was built
+// from (the network's masks, the depth's classes or both): the masks claim a stair on ramps
+// and furniture now and then, and the 3D model refuses one its own surfaces contradict.
+enum class Implausibility {
+  kNone = 0,
+  // A one-step stair shows neither both its riser and its tread nor a plausible rise: a lone
+  // vertical face (a wall's foot, a door jamb, a piece of furniture) is no curb.
+  kIncompleteSingleStep,
+  // A riser taller than the largest rise: a wall, a bed's or a sofa's front.
+  kRiserTooTall,
+  // Ascending, a step seen by its tread alone whose tread is tilted: a ramp cut into bands.
+  kTiltedTread,
+  // Ascending, no step shows a riser though risers were seen in the frame: from below a flight
+  // shows its risers, and treads alone at two heights are seats, shelves or a ramp's bands.
+  kNoRiserInAscent,
+  // Descending, a step shows a riser facing the robot: a descending flight's risers face away
+  // from it, so that face is something else (a door jamb, a box's side).
+  kRiserFacingDownstairsView,
+};
+
+// The largest tilt of a tread seen without its riser in an ascending flight (degrees): a free
+// fit of a level tread to the depth is level within a degree or two, a ramp is 5-15 degrees.
+constexpr double kMaxLevelTreadTiltDeg = 4.0;
+
+// What contradicts the estimate's stair (kNone: nothing, or no stair). Rises are limited by
+// params.min_rise / max_rise. risers_seen: the frame had riser surfaces (none where the caller
+// withheld them, as the depth's tread-only pass does).
+Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
+                                  bool risers_seen = true);
+const char* implausibilityName(Implausibility implausibility);
+
+}  // namespace stairnet

@@ -1,0 +1,77 @@
+#include "stairnet/geometry/stair_plausibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stairnet/geometry/stair_model.hpp"
+
+namespace stairnet {
+namespace {
+
+// Slack on the rise limits for measurement noise (metres), as the flight chain's.
+constexpr double kRiseSlack = 0.005;
+// Flights of up to this many steps must not show a riser taller than a rise.
+constexpr std::size_t kMaxShortFlightSteps = 3;
+
+bool riseWithin(double rise, const StairModelParams& params) {
+  return std::isfinite(rise) && rise >= params.min_rise - kRiseSlack &&
+         rise <= params.max_rise + kRiseSlack;
+}
+
+}  // namespace
+
+Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
+                                  bool risers_seen) {
+  if (!estimate.detected || estimate.steps.empty()) return Implausibility::kNone;
+  if (estimate.steps.size() == 1) {
+    const StairStepEstimate& step = estimate.steps.front();
+    if (!step.has_riser || !step.has_tread || !riseWithin(step.rise, params)) {
+      return Implausibility::kIncompleteSingleStep;
+    }
+  }
+  const bool ascending = estimate.direction == StairDirection::kAscending;
+  const bool descending = estimate.direction == StairDirection::kDescending;
+  if (ascending && risers_seen && estimate.steps.size() >= 2 &&
+      std::none_of(estimate.steps.begin(), estimate.steps.end(),
+                   [](const StairStepEstimate& step) { return step.has_riser; })) {
+    return Implausibility::kNoRiserInAscent;
+  }
+  // In a longer flight a far riser's edges blur into the treads beside it, and the other steps
+  // carry the evidence.
+  const bool short_flight = estimate.steps.size() <= kMaxShortFlightSteps;
+  for (const StairStepEstimate& step : estimate.steps) {
+    if (short_flight && std::isfinite(step.riser_height) &&
+        step.riser_height > params.max_rise + kRiseSlack) {
+      return Implausibility::kRiserTooTall;
+    }
+    // Seen from below, a flight shows its risers; a step without one has only its tread to
+    // tell it from a ramp. (From above, a tread's free fit takes in the nosing's mixed depth
+    // and often tilts by tens of degrees, so the test is for ascending flights only.)
+    if (ascending && step.has_tread && !step.has_riser && std::isfinite(step.tread_tilt_deg) &&
+        step.tread_tilt_deg > kMaxLevelTreadTiltDeg) {
+      return Implausibility::kTiltedTread;
+    }
+    if (descending && step.has_riser) return Implausibility::kRiserFacingDownstairsView;
+  }
+  return Implausibility::kNone;
+}
+
+const char* implausibilityName(Implausibility implausibility) {
+  switch (implausibility) {
+    case Implausibility::kIncompleteSingleStep:
+      return "single step without riser, tread and rise";
+    case Implausibility::kRiserTooTall:
+      return "riser taller than a rise";
+    case Implausibility::kTiltedTread:
+      return "tread alone not level";
+    case Implausibility::kNoRiserInAscent:
+      return "ascending without a riser";
+    case Implausibility::kRiserFacingDownstairsView:
+      return "riser facing a descending view";
+    case Implausibility::kNone:
+      break;
+  }
+  return "plausible";
+}
+
+}  // namespace stairnet
