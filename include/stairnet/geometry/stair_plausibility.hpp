@@ -14,15 +14,16 @@ enum class Implausibility {
   // A one-step stair shows neither both its riser and its tread nor a plausible rise: a lone
   // vertical face (a wall's foot, a door jamb, a piece of furniture) is no curb.
   kIncompleteSingleStep,
-  // A riser taller than the largest rise: a wall, a bed's or a sofa's front.
+  // A riser taller than the largest rise (flights of up to 3 steps): a wall, a bed's or a
+  // sofa's front.
   kRiserTooTall,
   // Ascending, a step seen by its tread alone whose tread is tilted: a ramp cut into bands.
   kTiltedTread,
   // Ascending, no step shows a riser though risers were seen in the frame: from below a flight
   // shows its risers, and treads alone at two heights are seats, shelves or a ramp's bands.
   kNoRiserInAscent,
-  // Descending, a step shows a riser facing the robot: a descending flight's risers face away
-  // from it, so that face is something else (a door jamb, a box's side).
+  // Descending (up to 3 steps), a step is a riser alone, facing the robot: a descending flight's
+  // risers face away from it, so that face is something else (a door jamb, a box's side).
   kRiserFacingDownstairsView,
 };
 

@@ -10,7 +10,8 @@ namespace {
 
 // Slack on the rise limits for measurement noise (metres), as the flight chain's.
 constexpr double kRiseSlack = 0.005;
-// Flights of up to this many steps must not show a riser taller than a rise.
+// Flights of up to this many steps must not show a riser taller than a rise, nor, descending,
+// a riser alone.
 constexpr std::size_t kMaxShortFlightSteps = 3;
 
 bool riseWithin(double rise, const StairModelParams& params) {
@@ -51,7 +52,11 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
         step.tread_tilt_deg > kMaxLevelTreadTiltDeg) {
       return Implausibility::kTiltedTread;
     }
-    if (descending && step.has_riser) return Implausibility::kRiserFacingDownstairsView;
+    // (A tread's edge band the masks call riser may pair with it: only a step that is a riser
+    // alone, and in a longer flight the other steps carry the evidence.)
+    if (short_flight && descending && step.has_riser && !step.has_tread) {
+      return Implausibility::kRiserFacingDownstairsView;
+    }
   }
   return Implausibility::kNone;
 }

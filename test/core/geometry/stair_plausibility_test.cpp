@@ -104,6 +104,11 @@ TEST(StairPlausibility, DescendingFlightShowsNoRiser) {
   StairEstimate jamb = down;
   jamb.steps[0] = step(0.06, NAN, false, true, NAN, 0.06);
   EXPECT_EQ(findImplausibility(jamb, params), Implausibility::kRiserFacingDownstairsView);
+  // In a flight of four the other steps carry the evidence (a tread's edge band the masks call
+  // riser makes a step of its own there).
+  jamb.steps.push_back(step(0.18, 0.27, true, false, 0.5, NAN));
+  jamb.steps.push_back(step(0.18, 0.27, true, false, 0.5, NAN));
+  EXPECT_EQ(findImplausibility(jamb, params), Implausibility::kNone);
 }
 
 TEST(StairPlausibility, NoStairIsNothingToRefuse) {
