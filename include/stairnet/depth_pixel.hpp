@@ -18,6 +18,11 @@ inline bool isValidDepth(float z) {
   return z > 0.0f && z <= std::numeric_limits<float>::max();
 }
 
+// isValidDepth(depthValueMetres(pixel)) without the conversion, which keeps per-pixel loops
+// vectorized: every non-zero millimetre value is a measurement.
+inline bool hasDepth(std::uint16_t millimetres) { return millimetres != 0; }
+inline bool hasDepth(float metres) { return isValidDepth(metres); }
+
 // Metres at pixel (col, row) of a depth image, CV_16UC1 millimetres (0 = invalid) or CV_32FC1
 // metres; NaN where the depth is invalid (<= 0, NaN, infinite), outside the image, or the image
 // has another type.

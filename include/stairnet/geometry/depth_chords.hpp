@@ -17,6 +17,7 @@
 #include "stairnet/class_mask.hpp"
 #include "stairnet/depth_pixel.hpp"
 #include "stairnet/geometry/depth_tolerance.hpp"
+#include "stairnet/geometry/root_compare.hpp"
 
 namespace stairnet {
 
@@ -45,6 +46,11 @@ template <typename DepthT>
 struct DepthSampler {
   const cv::Mat& depth;
   float inverse_fx, inverse_fy, cx, cy;
+  // Optional: the points (half_width 1) of a grid's cell centres, CV_32FC3 with z NaN where
+  // there is none, one cell per 2^cell_shift pixels. point() takes them at those pixels instead
+  // of averaging again: the DepthSurfaceClassifier's chords mostly end on other cells' centres.
+  const cv::Mat* cell_points = nullptr;
+  int cell_shift = 0;
 
   DepthSampler(const cv::Mat& depth_image, const PinholeIntrinsics& intrinsics)
       : depth(depth_image),
@@ -62,12 +68,11 @@ struct DepthSampler {
     const DepthT* line = depth.ptr<DepthT>(row);
     float sum = 0.0f;
     int count = 0;
+    // Without a branch: a pixel without depth adds +0 (the sum, never -0, keeps its value).
     for (int c = col - half_width; c <= col + half_width; ++c) {
-      const float value = depthValueMetres(line[c]);
-      if (isValidDepth(value)) {
-        sum += value;
-        ++count;
-      }
+      const bool valid = hasDepth(line[c]);
+      sum += valid ? depthValueMetres(line[c]) : 0.0f;
+      count += valid;
     }
     if (count == 0) return false;
     z = sum / static_cast<float>(count);
@@ -77,6 +82,17 @@ struct DepthSampler {
   // The camera-frame point at (col, row) from the mean depth of its row's 2 half_width + 1
   // pixels.
   bool point(int col, int row, Eigen::Vector3f& out, int half_width = 1) const {
+    if (cell_points != nullptr && half_width == 1) {
+      const int u = col - (1 << cell_shift) / 2, v = row - (1 << cell_shift) / 2;
+      const int cell_col = u >> cell_shift, cell_row = v >> cell_shift;
+      if (u >= 0 && v >= 0 && ((u | v) & ((1 << cell_shift) - 1)) == 0 &&
+          cell_col < cell_points->cols && cell_row < cell_points->rows) {
+        const cv::Vec3f& cached = cell_points->ptr<cv::Vec3f>(cell_row)[cell_col];
+        if (std::isnan(cached[2])) return false;
+        out = Eigen::Vector3f(cached[0], cached[1], cached[2]);
+        return true;
+      }
+    }
     float z;
     if (!meanDepth(col, row, z, half_width)) return false;
     out = Eigen::Vector3f((static_cast<float>(col) - cx) * inverse_fx * z,
@@ -99,13 +115,28 @@ struct DepthSampler {
     const float length_squared = out.squaredNorm();
     if (!(length_squared > 1e-12f)) return false;
     const Eigen::Vector3f offset = centre - b;
-    const float off_line = (offset - offset.dot(out) / length_squared * out).norm();
-    const float near_half = offset.norm();
-    const float far_half = (a - centre).norm();
+    // The lengths below are compared by their squares (root_compare.hpp).
+    const float off_line_squared = (offset - offset.dot(out) / length_squared * out).squaredNorm();
     const float tolerance = static_cast<float>(planeTolerance(centre.squaredNorm()));
-    return off_line <= tolerance &&
-           off_line <= std::max(0.18f * std::sqrt(length_squared), bend_noise) &&
-           near_half <= 2.0f * far_half && far_half <= 2.0f * near_half;
+    if (!rootAtMost(off_line_squared, tolerance)) return false;
+    // Within max(18 % of the chord, bend_noise).
+    const float bend_squared = 0.0324f * length_squared;
+    const bool straight =
+        belowBySquares(
+            off_line_squared, bend_squared,
+            [&] { return std::sqrt(off_line_squared) <= 0.18f * std::sqrt(length_squared); }) ||
+        rootAtMost(off_line_squared, bend_noise);
+    if (!straight) return false;
+    const float near_squared = offset.squaredNorm();
+    const float far_squared = (a - centre).squaredNorm();
+    const auto halves = [&] {
+      const float near_half = std::sqrt(near_squared), far_half = std::sqrt(far_squared);
+      return near_half <= 2.0f * far_half && far_half <= 2.0f * near_half;
+    };
+    return compareBySquares(near_squared, 4.0f * far_squared) < 0 &&
+                   compareBySquares(far_squared, 4.0f * near_squared) < 0
+               ? true
+               : halves();
   }
 };
 
@@ -132,10 +163,22 @@ float chordVerdict(const DepthSampler<DepthT>& sampler, const ChordVoteThreshold
                    Eigen::Vector3f* riser_normal = nullptr) {
   Eigen::Vector3f down_chord;
   if (!sampler.chord(col, row, 0, k, centre, down_chord, half_width, bend_noise)) return 0.0f;
-  const float vertical = std::abs(down_chord.dot(up_camera)) / down_chord.norm();
-  const bool horizontal = vertical <= thresholds.tread_max_vertical;
+  // The chord's |cos| to up, |down_chord . up| / |down_chord|, compared by squares.
+  const float up_part = std::abs(down_chord.dot(up_camera));
+  const float down_squared = down_chord.squaredNorm();
+  const auto verticalBelow = [&](float limit, auto exact) {
+    return limit >= 0.0f ? belowBySquares(up_part * up_part, limit * limit * down_squared, exact)
+                         : exact();
+  };
+  const float tread_limit = thresholds.tread_max_vertical;
+  const float riser_limit = thresholds.riser_min_vertical;
+  const bool horizontal =
+      verticalBelow(tread_limit, [&] { return up_part / std::sqrt(down_squared) <= tread_limit; });
   if (horizontal && !(thresholds.tread_min_normal_up > 0.0f)) return 1.0f;
-  if (!horizontal && vertical < thresholds.riser_min_vertical) return 0.0f;
+  if (!horizontal &&
+      verticalBelow(riser_limit, [&] { return up_part / std::sqrt(down_squared) < riser_limit; })) {
+    return 0.0f;
+  }
   Eigen::Vector3f across_chord;
   if (!sampler.chord(col, row, k, 0, centre, across_chord, 1, bend_noise)) return 0.0f;
   const Eigen::Vector3f normal = down_chord.cross(across_chord);

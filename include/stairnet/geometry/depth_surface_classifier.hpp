@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -81,13 +83,15 @@ class DepthSurfaceClassifier {
            const Eigen::Vector3f& up_camera);
   template <typename DepthT>
   void spread(const cv::Mat& depth, cv::Mat& labels);
+  bool fail(const char* reason, cv::Mat& labels);
 
   DepthSurfaceParams params_;
   cv::Mat votes_;    // per cell: +1 horizontal, -1 vertical, 0 none; then pooled
   cv::Mat decided_;  // per cell: 1 where it voted; then pooled
   cv::Mat verdict_;  // per cell: the SurfaceClass its pixels take
-  cv::Mat points_;   // per cell: its centre's point (CV_32FC3; z 0 without depth)
+  cv::Mat points_;   // per cell: its centre's point (CV_32FC3; NaN without depth)
   cv::Mat normals_;  // per riser cell: its horizontal normal (CV_32FC3)
+  std::vector<std::uint8_t> cell_row_labels_;  // one cell row's verdicts, one per pixel column
   WallVoteFilter wall_filter_;
   std::string failure_;
   int tread_pixels_ = 0;

@@ -33,16 +33,28 @@ class WallVoteFilter {
   void setParams(const WallVoteFilterParams& params) { params_ = params; }
 
   // votes: CV_32FC1 per cell (+1 horizontal, -1 vertical, 0 none); points: CV_32FC3 per cell,
-  // the camera-frame point of its centre (z 0 without depth); normals: CV_32FC3 per riser
+  // the camera-frame point of its centre (read for riser cells only); normals: CV_32FC3 per riser
   // cell, its unit horizontal normal; cell_pixels: the cells' spacing in pixels; fy: the focal
   // length in pixels; up_camera: unit up in the camera frame. Returns the cleared votes.
   int apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& normals, int cell_pixels,
             double fy, const Eigen::Vector3f& up_camera);
 
  private:
-  int find(int cell);
+  // One riser cell, its data gathered from the grids (the filter visits only these).
+  struct RiserCell {
+    int row, col;
+    Eigen::Vector3f point, normal;
+  };
+
+  void gatherRisers(const cv::Mat& votes, const cv::Mat& points, const cv::Mat& normals);
+  int find(int riser);
 
   WallVoteFilterParams params_;
+  // Riser cells in scan order; per grid cell its riser's index, -1 for the other cells and for
+  // a padding (two cells left, right and below) that spares the neighbours' bounds checks.
+  std::vector<RiserCell> risers_;
+  std::vector<int> riser_of_cell_;
+  // Union-find over the risers' indices (scan order: the smaller index is the earlier cell).
   std::vector<int> parent_;
   std::vector<float> low_, high_;
   std::vector<Eigen::Vector3f> normal_sum_;

@@ -1,97 +1,120 @@
 #include "stairnet/geometry/wall_vote_filter.hpp"
+#include "stairnet/geometry/root_compare.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace stairnet {
+namespace {
 
-int WallVoteFilter::find(int cell) {
-  while (parent_[static_cast<std::size_t>(cell)] != cell) {
-    int& up = parent_[static_cast<std::size_t>(cell)];
+// Forward neighbours up to kReach cells away (the others link back to these), with their
+// distance in cells.
+constexpr int kReach = 2;
+struct Neighbour {
+  int rows, cols;
+  float cells_apart;
+};
+constexpr Neighbour kNeighbours[] = {{0, 1, 1.0f},  {0, 2, 2.0f}, {1, -2, 2.0f}, {1, -1, 1.0f},
+                                     {1, 0, 1.0f},  {1, 1, 1.0f}, {1, 2, 2.0f},  {2, -2, 2.0f},
+                                     {2, -1, 2.0f}, {2, 0, 2.0f}, {2, 1, 2.0f},  {2, 2, 2.0f}};
+
+Eigen::Vector3f vectorAt(const cv::Vec3f* row, int col) {
+  const cv::Vec3f& v = row[col];
+  return Eigen::Vector3f(v[0], v[1], v[2]);
+}
+
+}  // namespace
+
+int WallVoteFilter::find(int riser) {
+  while (parent_[static_cast<std::size_t>(riser)] != riser) {
+    int& up = parent_[static_cast<std::size_t>(riser)];
     up = parent_[static_cast<std::size_t>(up)];  // path halving
-    cell = up;
+    riser = up;
   }
-  return cell;
+  return riser;
+}
+
+void WallVoteFilter::gatherRisers(const cv::Mat& votes, const cv::Mat& points,
+                                  const cv::Mat& normals) {
+  risers_.clear();
+  const int padded_cols = votes.cols + 2 * kReach;
+  riser_of_cell_.assign(static_cast<std::size_t>(votes.rows + kReach) * padded_cols, -1);
+  for (int row = 0; row < votes.rows; ++row) {
+    const float* vote_row = votes.ptr<float>(row);
+    const cv::Vec3f* point_row = points.ptr<cv::Vec3f>(row);
+    const cv::Vec3f* normal_row = normals.ptr<cv::Vec3f>(row);
+    int* index_row = riser_of_cell_.data() + static_cast<std::size_t>(row) * padded_cols + kReach;
+    for (int col = 0; col < votes.cols; ++col) {
+      if (!(vote_row[col] < 0.0f)) continue;
+      index_row[col] = static_cast<int>(risers_.size());
+      risers_.push_back({row, col, vectorAt(point_row, col), vectorAt(normal_row, col)});
+    }
+  }
 }
 
 int WallVoteFilter::apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& normals,
                           int cell_pixels, double fy, const Eigen::Vector3f& up_camera) {
-  const int rows = votes.rows, cols = votes.cols;
-  const auto cells = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
-  parent_.resize(cells);
-  for (std::size_t i = 0; i < cells; ++i) parent_[i] = static_cast<int>(i);
-  normal_sum_.assign(cells, Eigen::Vector3f::Zero());
-  const auto isRiser = [&](int row, int col) { return votes.at<float>(row, col) < 0.0f; };
-  const auto point = [&](int row, int col) {
-    const cv::Vec3f& p = points.at<cv::Vec3f>(row, col);
-    return Eigen::Vector3f(p[0], p[1], p[2]);
-  };
-  const auto normal = [&](int row, int col) {
-    const cv::Vec3f& n = normals.at<cv::Vec3f>(row, col);
-    return Eigen::Vector3f(n[0], n[1], n[2]);
-  };
-  // Forward neighbours up to two cells away (the others link back to these).
-  static constexpr int kOffsets[][2] = {{0, 1}, {0, 2},  {1, -2}, {1, -1}, {1, 0}, {1, 1},
-                                        {1, 2}, {2, -2}, {2, -1}, {2, 0},  {2, 1}, {2, 2}};
+  gatherRisers(votes, points, normals);
+  const int padded_cols = votes.cols + 2 * kReach;
+  const std::size_t count = risers_.size();
+  parent_.resize(count);
+  normal_sum_.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    parent_[i] = static_cast<int>(i);
+    normal_sum_[i] = risers_[i].normal;
+  }
   const float pixel_angle = static_cast<float>(cell_pixels / std::max(fy, 1.0));
-  for (int row = 0; row < rows; ++row) {
-    for (int col = 0; col < cols; ++col) {
-      if (isRiser(row, col))
-        normal_sum_[static_cast<std::size_t>(row * cols + col)] = normal(row, col);
-    }
-  }
-  for (int row = 0; row < rows; ++row) {
-    for (int col = 0; col < cols; ++col) {
-      if (!isRiser(row, col)) continue;
-      const Eigen::Vector3f p = point(row, col);
-      const Eigen::Vector3f n = normal(row, col);
-      const float range = p.norm();
-      // The cells' spacing on the surface grows as it turns away from the ray.
-      const float facing = std::max(std::abs(n.dot(p)) / std::max(range, 1e-6f), 0.5f);
-      const float spacing = pixel_angle * range / facing;
-      const float noise = params_.noise_per_m2 * range * range;
-      for (const auto& offset : kOffsets) {
-        const int r = row + offset[0], c = col + offset[1];
-        if (r >= rows || c < 0 || c >= cols || !isRiser(r, c)) continue;
-        if (normal(r, c).dot(n) < params_.min_normal_agreement) continue;
-        const float cells_apart =
-            static_cast<float>(std::max(std::abs(offset[0]), std::abs(offset[1])));
-        if ((point(r, c) - p).norm() > 1.5f * cells_apart * spacing + noise) continue;
-        // Surfaces merge only where their mean normals agree too: near a corner the chords'
-        // normals turn smoothly from one surface to the other (a riser and the flight's open
-        // side, its stringer), and pairs alone would chain across it.
-        const int a = find(row * cols + col), b = find(r * cols + c);
-        if (a == b) continue;
-        Eigen::Vector3f& sum_a = normal_sum_[static_cast<std::size_t>(a)];
-        Eigen::Vector3f& sum_b = normal_sum_[static_cast<std::size_t>(b)];
-        if (sum_a.dot(sum_b) < params_.min_normal_agreement * sum_a.norm() * sum_b.norm()) continue;
-        const int keep = std::min(a, b), gone = std::max(a, b);
-        parent_[static_cast<std::size_t>(gone)] = keep;
-        normal_sum_[static_cast<std::size_t>(keep)] = sum_a + sum_b;
+  for (std::size_t i = 0; i < count; ++i) {
+    const RiserCell& cell = risers_[i];
+    const Eigen::Vector3f& p = cell.point;
+    const Eigen::Vector3f& n = cell.normal;
+    const float range = p.norm();
+    // The cells' spacing on the surface grows as it turns away from the ray.
+    const float facing = std::max(std::abs(n.dot(p)) / std::max(range, 1e-6f), 0.5f);
+    const float spacing = pixel_angle * range / facing;
+    const float noise = params_.noise_per_m2 * range * range;
+    // This cell's root: only this loop's merges move it.
+    int a = find(static_cast<int>(i));
+    const int* index = riser_of_cell_.data() + static_cast<std::size_t>(cell.row) * padded_cols +
+                       kReach + cell.col;
+    for (const Neighbour& offset : kNeighbours) {
+      const int other = index[offset.rows * padded_cols + offset.cols];
+      if (other < 0) continue;  // no riser there, or beyond the grid (the padding)
+      // Cells of one surface already need no test (the tests only gate a merge).
+      const int b = find(other);
+      if (a == b) continue;
+      const RiserCell& neighbour = risers_[static_cast<std::size_t>(other)];
+      if (neighbour.normal.dot(n) < params_.min_normal_agreement) continue;
+      if (!rootAtMost((neighbour.point - p).squaredNorm(),
+                      1.5f * offset.cells_apart * spacing + noise)) {
+        continue;
       }
+      // Surfaces merge only where their mean normals agree too: near a corner the chords'
+      // normals turn smoothly from one surface to the other (a riser and the flight's open
+      // side, its stringer), and pairs alone would chain across it.
+      Eigen::Vector3f& sum_a = normal_sum_[static_cast<std::size_t>(a)];
+      Eigen::Vector3f& sum_b = normal_sum_[static_cast<std::size_t>(b)];
+      if (sum_a.dot(sum_b) < params_.min_normal_agreement * sum_a.norm() * sum_b.norm()) continue;
+      const int keep = std::min(a, b), gone = std::max(a, b);
+      parent_[static_cast<std::size_t>(gone)] = keep;
+      normal_sum_[static_cast<std::size_t>(keep)] = sum_a + sum_b;
+      a = keep;
     }
   }
-  low_.assign(cells, INFINITY);
-  high_.assign(cells, -INFINITY);
-  for (int row = 0; row < rows; ++row) {
-    for (int col = 0; col < cols; ++col) {
-      if (!isRiser(row, col)) continue;
-      const auto root = static_cast<std::size_t>(find(row * cols + col));
-      const float height = up_camera.dot(point(row, col));
-      low_[root] = std::min(low_[root], height);
-      high_[root] = std::max(high_[root], height);
-    }
+  low_.assign(count, INFINITY);
+  high_.assign(count, -INFINITY);
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto root = static_cast<std::size_t>(find(static_cast<int>(i)));
+    const float height = up_camera.dot(risers_[i].point);
+    low_[root] = std::min(low_[root], height);
+    high_[root] = std::max(high_[root], height);
   }
   int cleared = 0;
-  for (int row = 0; row < rows; ++row) {
-    float* vote_row = votes.ptr<float>(row);
-    for (int col = 0; col < cols; ++col) {
-      if (!(vote_row[col] < 0.0f)) continue;
-      const auto root = static_cast<std::size_t>(find(row * cols + col));
-      if (high_[root] - low_[root] > params_.max_riser_height) {
-        vote_row[col] = 0.0f;
-        ++cleared;
-      }
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto root = static_cast<std::size_t>(find(static_cast<int>(i)));
+    if (high_[root] - low_[root] > params_.max_riser_height) {
+      votes.at<float>(risers_[i].row, risers_[i].col) = 0.0f;
+      ++cleared;
     }
   }
   return cleared;

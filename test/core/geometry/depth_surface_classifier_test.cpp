@@ -1,7 +1,9 @@
 // DepthSurfaceClassifier on generated D435i-like frames (the generator's noisy, speckled depth
 // with holes): per-class agreement with the generator's ground-truth classes, and the bad
-// inputs (no depth, unknown gravity, another resolution, extra holes).
+// inputs (no depth, unknown gravity, another resolution, extra holes); a hand-made floor and wall.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 
@@ -9,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "generated_scene.hpp"
+#include "geometry_test_stairs.hpp"
 #include "stairnet/class_mask.hpp"
 #include "stairnet/geometry/depth_surface_classifier.hpp"
 
@@ -178,6 +181,34 @@ TEST(DepthSurfaceClassifier, DepthAtHalfTheResolutionIsClassifiedAtItsOwnSize) {
               full.riserRecall());
   EXPECT_GT(agreement.treadRecall(), 0.8 * full.treadRecall());
   EXPECT_LT(agreement.treadAsRiser(), 0.01);
+}
+
+// A level camera 0.6 m above a floor that ends at a wall 2.5 m ahead (depth in exact mm): the
+// floor's rows hold z = 0.6 m * fy / (row - cy), the wall's z = 2.5 m. The floor is tread; the
+// wall, about 1.6 m tall in view, is vertical but far taller than a step: neither riser nor
+// tread.
+TEST(DepthSurfaceClassifier, AHandMadeFloorIsTreadAndTheWallBeyondItNeither) {
+  const PinholeIntrinsics intrinsics = testIntrinsics();  // 640 x 480, f 615 px
+  constexpr double kHeight = 0.6, kWall = 2.5;
+  cv::Mat depth(480, 640, CV_16UC1);
+  for (int row = 0; row < depth.rows; ++row) {
+    const double below = row - intrinsics.cy;
+    const double floor_z = below > 0.0 ? kHeight * intrinsics.fy / below : kWall;
+    depth.row(row).setTo(std::lround(1000.0 * std::min(floor_z, kWall)));
+  }
+  // The wall's foot: floor_z = 2.5 m at row 387.
+  const int foot = static_cast<int>(intrinsics.cy + kHeight * intrinsics.fy / kWall);
+  DepthSurfaceClassifier classifier;
+  cv::Mat labels;
+  ASSERT_TRUE(classifier.classify(depth, intrinsics, Eigen::Vector3d(0.0, -1.0, 0.0), labels));
+  const cv::Rect floor(40, foot + 24, 560, 480 - foot - 40);
+  const cv::Rect wall(40, 16, 560, foot - 40);
+  const cv::Mat floor_labels = labels(floor), wall_labels = labels(wall);
+  EXPECT_EQ(cv::countNonZero(floor_labels == kTread), floor.area());
+  EXPECT_EQ(cv::countNonZero(wall_labels == kTread), 0);
+  EXPECT_EQ(cv::countNonZero(wall_labels == kRiser), 0);
+  EXPECT_EQ(classifier.riserPixels(), 0);
+  EXPECT_GE(classifier.treadPixels(), floor.area());
 }
 
 TEST(DepthSurfaceClassifier, NoDepthOrNoGravityLabelsNothingAndSaysWhy) {
