@@ -188,7 +188,7 @@ TEST(DepthSurfaceClassifier, DepthAtHalfTheResolutionIsClassifiedAtItsOwnSize) {
 // wall, about 1.6 m tall in view, is vertical but far taller than a step: neither riser nor
 // tread.
 TEST(DepthSurfaceClassifier, AHandMadeFloorIsTreadAndTheWallBeyondItNeither) {
-  const PinholeIntrinsics intrinsics = testIntrinsics();  // 640 x 480, f 615 px
+  const PinholeIntrinsics intrinsics = test::testIntrinsics();  // 640 x 480, f 615 px
   constexpr double kHeight = 0.6, kWall = 2.5;
   cv::Mat depth(480, 640, CV_16UC1);
   for (int row = 0; row < depth.rows; ++row) {
