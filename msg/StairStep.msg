@@ -52,7 +52,7 @@ uint8 FOOTHOLD_BACK_EDGE_HIDDEN=3  # next riser not seen: the foothold ends wher
 uint8 FOOTHOLD_NO_TREAD=4          # the tread's extent is unknown
 uint8 FOOTHOLD_UNCERTAIN=5         # an edge is known only to worse than 3 cm (one sigma)
 uint8 FOOTHOLD_NO_DEPTH_SUPPORT=6  # the measured depth lies beyond the region: no tread there
-uint8 FOOTHOLD_NOT_SEEN=7          # the depth sees none of the region on its tread (unchecked)
+uint8 FOOTHOLD_NOT_SEEN=7          # the depth did not show the region's front or sides (unchecked)
 uint8 foothold_status
 
 # Evidence: what found this step (~surface_source). NETWORK: the network's riser/tread masks;
