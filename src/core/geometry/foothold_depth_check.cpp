@@ -148,8 +148,6 @@ struct EdgeScan {
 template <typename LineAt>
 EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bool nearer_is_edge) {
   EdgeScan scan;
-  // A wall is nearer than the tread beside it, but so is anything hiding the tread: nearer
-  // counts as an edge only where the scan starts on the tread.
   LineVerdict verdict = line_at(start);
   // Out of view or in a hole this far in (a side said to be at the image border may not be):
   // the scan starts at the first line the depth sees, up to the region's middle.
@@ -159,6 +157,8 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
   }
   scan.seen = verdict.state != LineState::kUnknown;
   if (nearer_is_edge && verdict.state == LineState::kUnknown) return scan;
+  // A wall is nearer than the tread beside it, but so is anything hiding the tread: nearer
+  // counts as an edge only for sides, and in the ring only past a line on the tread.
   const auto is_edge = [&](const LineVerdict& line) {
     return line.state == LineState::kFarther ||
            (nearer_is_edge && line.state == LineState::kNearer);
@@ -167,9 +167,12 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
   // with the distance past the edge (a riser behind a nosing), the first line off lies up to
   // the threshold's lag past it; a residual far above the threshold is a jump (a lower tread,
   // the ground beside the flight, a wall), which the lines cannot lag.
+  const auto gradual_lag = [](const LineVerdict& line) {
+    return kLineStep + kLagPerResidual * line.threshold;
+  };
   const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
     const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
-    const double lag = kLineStep + (jump ? 0.0 : kLagPerResidual * verdict.threshold);
+    const double lag = jump ? kLineStep : gradual_lag(verdict);
     scan.trim = std::max(0.0, edge_offset + lag + margin);
     scan.verified = true;
     return scan;
@@ -178,7 +181,7 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
   // spilled onto a wall (or whatever hides the tread there) and moves in like one that starts
   // beyond the tread.
   if (verdict.state == LineState::kNearer && !nearer_is_edge) return scan;
-  if (verdict.state != LineState::kOnPlane && verdict.state != LineState::kUnknown) {
+  if (verdict.state == LineState::kFarther || verdict.state == LineState::kNearer) {
     // Already off the tread this far inside: the support begins further in.
     for (double offset = start + kLineStep; offset < extent; offset += kLineStep) {
       const LineVerdict inner = line_at(offset);
@@ -195,8 +198,7 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
     if (is_edge(verdict)) return trim_after(offset, verdict);
     // The tread seen on its plane past the margin: the support reaches that far.
     // (A line up to the threshold's lag past an edge may still read on the plane.)
-    if (verdict.state == LineState::kOnPlane &&
-        offset <= -(margin + kLineStep + kLagPerResidual * verdict.threshold)) {
+    if (verdict.state == LineState::kOnPlane && offset <= -(margin + gradual_lag(verdict))) {
       scan.verified = true;
     }
   }
