@@ -7,6 +7,13 @@ target_include_directories(stairnet_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 target_compile_definitions(stairnet_core PUBLIC ${PCL_DEFINITIONS})
+# Calls between the library's own functions may be inlined and bound directly (no PLT stub):
+# nothing interposes them, and the hot loops call small helpers of their own file.
+target_compile_options(stairnet_core PRIVATE -fno-semantic-interposition)
+# The row-wise chord tests vectorize only where a square root need not set errno (the values
+# are the same either way).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/core/geometry/depth_chord_row.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(stairnet_core PUBLIC ${OpenCV_LIBS} ${PCL_LIBRARIES})
 
 # stairnet_synthesis: the synthetic RGB-D stair generator (scenes, renderer, dataset writer), also

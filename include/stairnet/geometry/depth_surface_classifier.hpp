@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "stairnet/camera_intrinsics.hpp"
+#include "stairnet/geometry/depth_chord_row.hpp"
 #include "stairnet/geometry/depth_chords.hpp"
 #include "stairnet/geometry/wall_vote_filter.hpp"
 
@@ -92,6 +93,8 @@ class DepthSurfaceClassifier {
   cv::Mat points_;   // per cell: its centre's point (CV_32FC3; NaN without depth)
   cv::Mat normals_;  // per riser cell: its horizontal normal (CV_32FC3)
   std::vector<std::uint8_t> cell_row_labels_;  // one cell row's verdicts, one per pixel column
+  DepthChordRow chord_row_;                    // one cell row's chords and their verdicts
+  std::vector<int> chord_offsets_;             // one cell row's chord lengths (pixels)
   WallVoteFilter wall_filter_;
   std::string failure_;
   int tread_pixels_ = 0;

@@ -105,9 +105,13 @@ class RobustPlaneFitter {
                      std::vector<std::uint8_t>* inlier_flags = nullptr);
 
  private:
+  // |normal . p + offset| of every sample point into residuals_; how many are below `below`.
+  std::size_t sampleResiduals(const Eigen::Vector3f& normal, float offset, float below);
+
   PlaneFitParams params_;
   std::mt19937 rng_;
   std::vector<int> sample_;
+  std::vector<float> sample_x_, sample_y_, sample_z_;
   std::vector<float> residuals_;
 };
 

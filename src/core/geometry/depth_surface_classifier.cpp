@@ -51,12 +51,17 @@ int DepthSurfaceClassifier::vote(const cv::Mat& depth, const PinholeIntrinsics& 
       static_cast<float>(min_offset) / std::max(params_.reference_depth, 1e-3f);
   const int min_half_width = std::max(params_.half_width, 1);
   const int max_half_width = std::max(params_.max_half_width, min_half_width);
+  // Per cell row: the chords' end points first, then every cell's tests in one loop
+  // (DepthChordRow), then the votes.
+  chord_offsets_.resize(static_cast<std::size_t>(votes_.cols));
   for (int cell_row = 0; cell_row < votes_.rows; ++cell_row) {
     float* vote_row = votes_.ptr<float>(cell_row);
     float* decided_row = decided_.ptr<float>(cell_row);
     const cv::Vec3f* point_row = points_.ptr<cv::Vec3f>(cell_row);
     cv::Vec3f* normal_row = normals_.ptr<cv::Vec3f>(cell_row);
     const int row = (cell_row << shift) + half_cell;
+    chord_row_.reset(votes_.cols);
+    int* const offsets = chord_offsets_.data();
     for (int cell_col = 0; cell_col < votes_.cols; ++cell_col) {
       const cv::Vec3f& cached = point_row[cell_col];
       if (std::isnan(cached[2])) continue;
@@ -70,13 +75,34 @@ int DepthSurfaceClassifier::vote(const cv::Mat& depth, const PinholeIntrinsics& 
                    std::max(min_half_width,
                             roundNonNegative(static_cast<float>(min_half_width) * range_factor)));
       const float bend_noise = params_.bend_noise_per_m2 * centre.z() * centre.z();
-      Eigen::Vector3f normal;
-      const float verdict = chordVerdict(sampler, params_.thresholds, up_camera, col, row, k,
-                                         centre, half_width, bend_noise, &normal);
+      // The end points as DepthSampler::chord takes them: along (0, k) with half_width, along
+      // (k, 0) with one pixel either side (zero where a point has no depth: its flag masks it).
+      Eigen::Vector3f above = Eigen::Vector3f::Zero(), below = above;
+      const bool down_ok = sampler.point(col, row - k, above, half_width) &&
+                           sampler.point(col, row + k, below, half_width);
+      chord_row_.setDown(cell_col, centre, down_ok, above, below, bend_noise);
+      offsets[cell_col] = k;
+    }
+    chord_row_.decideDown(params_.thresholds, up_camera);
+    for (int cell_col = 0; cell_col < votes_.cols; ++cell_col) {
+      if (!chord_row_.needsAcross(cell_col)) continue;
+      const int col = (cell_col << shift) + half_cell;
+      const int k = offsets[cell_col];
+      Eigen::Vector3f left = Eigen::Vector3f::Zero(), right = left;
+      const bool across_ok =
+          sampler.point(col - k, row, left, 1) && sampler.point(col + k, row, right, 1);
+      chord_row_.setAcross(cell_col, across_ok, left, right);
+    }
+    chord_row_.decide(params_.thresholds, up_camera);
+    for (int cell_col = 0; cell_col < votes_.cols; ++cell_col) {
+      const float verdict = chord_row_.verdict(cell_col);
       if (verdict == 0.0f) continue;
       vote_row[cell_col] = verdict;
       decided_row[cell_col] = 1.0f;
-      if (verdict < 0.0f) normal_row[cell_col] = cv::Vec3f(normal.x(), normal.y(), normal.z());
+      if (verdict < 0.0f) {
+        const Eigen::Vector3f normal = chord_row_.riserNormal(cell_col);
+        normal_row[cell_col] = cv::Vec3f(normal.x(), normal.y(), normal.z());
+      }
     }
   }
   return with_depth;

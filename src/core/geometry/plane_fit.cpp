@@ -33,19 +33,36 @@ Moments moments(const std::vector<Eigen::Vector3f>& points, const IndexView& ind
                 Selected selected) {
   Moments m;
   if (indices.size() == 0) return m;
-  // One pass, centred on a point of the surface so the sums stay small (no cancellation).
+  // One pass, centred on a point of the surface so the sums stay small (no cancellation). The
+  // scatter's six distinct entries only, and without a branch: a point not selected adds +0,
+  // which leaves every sum as it is (a sum that starts at +0 never becomes -0).
   const Eigen::Vector3f reference = points[indices[0]];
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  double sx = 0.0, sy = 0.0, sz = 0.0;
+  double sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
+  int count = 0;
   for (std::size_t i = 0; i < indices.size(); ++i) {
     const Eigen::Vector3f& p = points[indices[i]];
-    if (!selected(p)) continue;
-    const Eigen::Vector3d d = (p - reference).cast<double>();
-    sum += d;
-    scatter.noalias() += d * d.transpose();
-    ++m.count;
+    const bool keep = selected(p);
+    const Eigen::Vector3f q = p - reference;
+    const double dx = keep ? static_cast<double>(q.x()) : 0.0;
+    const double dy = keep ? static_cast<double>(q.y()) : 0.0;
+    const double dz = keep ? static_cast<double>(q.z()) : 0.0;
+    sx += dx;
+    sy += dy;
+    sz += dz;
+    sxx += dx * dx;
+    sxy += dy * dx;
+    sxz += dz * dx;
+    syy += dy * dy;
+    syz += dz * dy;
+    szz += dz * dz;
+    count += keep ? 1 : 0;
   }
+  m.count = count;
   if (m.count == 0) return m;
+  const Eigen::Vector3d sum(sx, sy, sz);
+  Eigen::Matrix3d scatter;
+  scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   const Eigen::Vector3d mean = sum / m.count;
   m.mean = reference.cast<double>() + mean;
   m.covariance = scatter / m.count - mean * mean.transpose();
@@ -165,6 +182,24 @@ bool NormalPrior::accepts(const Eigen::Vector3d& normal) const {
 
 RobustPlaneFitter::RobustPlaneFitter(PlaneFitParams params) : params_(params), rng_(params.seed) {}
 
+std::size_t RobustPlaneFitter::sampleResiduals(const Eigen::Vector3f& normal, float offset,
+                                               float below) {
+  const float nx = normal.x(), ny = normal.y(), nz = normal.z();
+  const float* x = sample_x_.data();
+  const float* y = sample_y_.data();
+  const float* z = sample_z_.data();
+  float* residuals = residuals_.data();
+  const std::size_t n = residuals_.size();
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Eigen's order for a 3-vector's dot product: x + (y + z).
+    const float residual = std::abs(nx * x[i] + (ny * y[i] + nz * z[i]) + offset);
+    residuals[i] = residual;
+    count += residual < below ? 1 : 0;
+  }
+  return count;
+}
+
 PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points,
                                       const int* index_data, std::size_t count,
                                       const NormalPrior& prior,
@@ -188,6 +223,17 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     sample_.push_back(indices[static_cast<std::size_t>((static_cast<long>(i) * n) / sample_size)]);
   }
   residuals_.resize(sample_.size());
+  // The sample's coordinates side by side, so that each hypothesis' residuals are one
+  // contiguous loop the compiler vectorizes.
+  sample_x_.resize(sample_.size());
+  sample_y_.resize(sample_.size());
+  sample_z_.resize(sample_.size());
+  for (std::size_t i = 0; i < sample_.size(); ++i) {
+    const Eigen::Vector3f& p = points[sample_[i]];
+    sample_x_[i] = p.x();
+    sample_y_[i] = p.y();
+    sample_z_[i] = p.z();
+  }
   const auto median_index = static_cast<std::ptrdiff_t>(sample_.size() / 2);
 
   rng_.seed(params_.seed);
@@ -246,11 +292,7 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     const auto offset_f = static_cast<float>(candidate.offset);
     // The median is below the best one only if more than median_index residuals are: count
     // first (cheap), select only for a hypothesis that wins. Same result, far fewer selects.
-    std::size_t below_best = 0;
-    for (std::size_t i = 0; i < sample_.size(); ++i) {
-      residuals_[i] = std::abs(normal_f.dot(points[sample_[i]]) + offset_f);
-      below_best += residuals_[i] < best_median ? 1 : 0;
-    }
+    const std::size_t below_best = sampleResiduals(normal_f, offset_f, best_median);
     if (have_best && static_cast<std::ptrdiff_t>(below_best) <= median_index) continue;
     std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
     const float median = residuals_[median_index];
@@ -278,9 +320,7 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
   const auto select_inliers = [&](const Plane& plane) {
     const Eigen::Vector3f normal_f = plane.normal.cast<float>();
     const auto offset_f = static_cast<float>(plane.offset);
-    for (std::size_t i = 0; i < sample_.size(); ++i) {
-      residuals_[i] = std::abs(normal_f.dot(points[sample_[i]]) + offset_f);
-    }
+    sampleResiduals(normal_f, offset_f, 0.0f);
     std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
     threshold = static_cast<float>(std::clamp(
         params_.inlier_sigmas * kMadToSigma * static_cast<double>(residuals_[median_index]),

@@ -64,27 +64,45 @@ int WallVoteFilter::apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& 
     normal_sum_[i] = risers_[i].normal;
   }
   const float pixel_angle = static_cast<float>(cell_pixels / std::max(fy, 1.0));
+  // The neighbours' offsets in riser_of_cell_, once per frame.
+  constexpr std::size_t kNeighbourCount = sizeof(kNeighbours) / sizeof(kNeighbours[0]);
+  int neighbour_offsets[kNeighbourCount];
+  for (std::size_t j = 0; j < kNeighbourCount; ++j) {
+    neighbour_offsets[j] = kNeighbours[j].rows * padded_cols + kNeighbours[j].cols;
+  }
+  int* const parent = parent_.data();
   for (std::size_t i = 0; i < count; ++i) {
     const RiserCell& cell = risers_[i];
     const Eigen::Vector3f& p = cell.point;
     const Eigen::Vector3f& n = cell.normal;
-    const float range = p.norm();
-    // The cells' spacing on the surface grows as it turns away from the ray.
-    const float facing = std::max(std::abs(n.dot(p)) / std::max(range, 1e-6f), 0.5f);
-    const float spacing = pixel_angle * range / facing;
-    const float noise = params_.noise_per_m2 * range * range;
+    // The distance limits only where a neighbour needs testing: most neighbours already lie on
+    // this cell's surface.
+    float spacing = 0.0f, noise = 0.0f;
+    bool have_limits = false;
+    const auto computeLimits = [&] {
+      const float range = p.norm();
+      // The cells' spacing on the surface grows as it turns away from the ray.
+      const float facing = std::max(std::abs(n.dot(p)) / std::max(range, 1e-6f), 0.5f);
+      spacing = pixel_angle * range / facing;
+      noise = params_.noise_per_m2 * range * range;
+      have_limits = true;
+    };
     // This cell's root: only this loop's merges move it.
     int a = find(static_cast<int>(i));
     const int* index = riser_of_cell_.data() + static_cast<std::size_t>(cell.row) * padded_cols +
                        kReach + cell.col;
-    for (const Neighbour& offset : kNeighbours) {
-      const int other = index[offset.rows * padded_cols + offset.cols];
+    for (std::size_t j = 0; j < kNeighbourCount; ++j) {
+      const Neighbour& offset = kNeighbours[j];
+      const int other = index[neighbour_offsets[j]];
       if (other < 0) continue;  // no riser there, or beyond the grid (the padding)
-      // Cells of one surface already need no test (the tests only gate a merge).
+      // Cells of one surface already need no test (the tests only gate a merge). `a` is a root
+      // throughout, so a cell it parents directly is on its surface without a walk.
+      if (parent[other] == a) continue;
       const int b = find(other);
       if (a == b) continue;
       const RiserCell& neighbour = risers_[static_cast<std::size_t>(other)];
       if (neighbour.normal.dot(n) < params_.min_normal_agreement) continue;
+      if (!have_limits) computeLimits();
       if (!rootAtMost((neighbour.point - p).squaredNorm(),
                       1.5f * offset.cells_apart * spacing + noise)) {
         continue;

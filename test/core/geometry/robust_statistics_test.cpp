@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "stairnet/geometry/robust_statistics.hpp"
@@ -60,6 +62,45 @@ TEST(RobustStatistics, EdgeOfAShiftedAndScaledIntervalFollowsIt) {
   EXPECT_NEAR(lower.edge, 2.0, 1e-6);
   EXPECT_NEAR(upper.edge, 52.0, 1e-6);
   EXPECT_NEAR(lower.band, 1.5, 1e-6);
+}
+
+// bothEdges from the fully sorted values, as its formula reads.
+void sortedEdges(std::vector<float> values, EdgeEstimate& lower, EdgeEstimate& upper) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  const auto r1 = static_cast<std::size_t>(std::floor(0.01 * static_cast<double>(n)));
+  const std::size_t r2 = std::max(static_cast<std::size_t>(std::floor(0.04 * n)), r1 + 1);
+  const double low_a = values[r1], low_b = values[r2];
+  const double high_a = values[n - 1 - r1], high_b = values[n - 1 - r2];
+  const double gap = static_cast<double>(r2 - r1);
+  lower.edge = low_a - (low_b - low_a) / gap * (static_cast<double>(r1) + 0.5);
+  lower.band = low_b - low_a;
+  upper.edge = high_a + (high_a - high_b) / gap * (static_cast<double>(r1) + 0.5);
+  upper.band = high_a - high_b;
+}
+
+TEST(RobustStatistics, BothEdgesSelectExactlyTheSortedRanks) {
+  // Uneven samples with repeated values, a far outlier cluster (most values in one histogram
+  // bin) and a constant run: each edge equals the one from the sorted values, bit for bit.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> uniform(-3.0f, 5.0f);
+  std::vector<std::vector<float>> cases(4);
+  for (int i = 0; i < 3000; ++i) cases[0].push_back(uniform(rng));
+  for (int i = 0; i < 500; ++i) cases[1].push_back(std::round(uniform(rng) * 4.0f) / 4.0f);
+  for (int i = 0; i < 800; ++i) cases[2].push_back(i < 790 ? 1.0f + 1e-4f * uniform(rng) : 1e4f);
+  cases[3].assign(64, 2.5f);
+  for (int i = 0; i < 9; ++i) cases[3][static_cast<std::size_t>(i * 7)] = -1.0f * i;
+  for (const std::vector<float>& values : cases) {
+    EdgeEstimate expected_lower, expected_upper, lower, upper;
+    sortedEdges(values, expected_lower, expected_upper);
+    std::vector<float> scratch = values;
+    bothEdges(scratch, lower, upper);
+    ASSERT_TRUE(lower.valid && upper.valid);
+    EXPECT_EQ(lower.edge, expected_lower.edge) << values.size();
+    EXPECT_EQ(lower.band, expected_lower.band) << values.size();
+    EXPECT_EQ(upper.edge, expected_upper.edge) << values.size();
+    EXPECT_EQ(upper.band, expected_upper.band) << values.size();
+  }
 }
 
 TEST(RobustStatistics, EdgesNeedEnoughSamples) {

@@ -71,15 +71,22 @@ NormalPrior priorFor(const StairModelParams& params, const FrameGeometry& frame,
 void reproject(const FrameGeometry& frame, const SurfacePoints& points, const int* indices,
                int count, const Plane& plane, const Axes& axes, SurfaceClass surface,
                int max_points, bool with_depth_check, Reprojection& out) {
-  out.along.clear();
-  out.lateral.clear();
-  out.on_border.clear();
-  out.on_plane.clear();
   const Eigen::Vector3d& camera_centre = frame.camera_centre;
   const cv::Size& image_size = frame.image_size;
   // The sensor often leaves the outermost columns without depth: a few pixels of margin.
   const int margin = std::max(4, 2 * frame.stride);
   const int step = std::max(1, (count + max_points - 1) / max_points);
+  // Written through raw pointers into buffers sized for every visited point, then trimmed to
+  // the kept ones (push_back's capacity checks cost about as much as the projection).
+  const auto room = static_cast<std::size_t>(count > 0 ? (count + step - 1) / step : 0);
+  out.along.resize(room);
+  out.lateral.resize(room);
+  out.on_border.resize(room);
+  out.on_plane.resize(with_depth_check ? room : 0);
+  float* along = out.along.data();
+  float* lateral = out.lateral.data();
+  std::uint8_t* on_border = out.on_border.data();
+  std::uint8_t* on_plane = out.on_plane.data();
   // In float, relative to the camera: q = t * ray with t = -(n.c + d) / (n.ray).
   const Eigen::Vector3f normal = plane.normal.cast<float>();
   const auto numerator = static_cast<float>(-(plane.normal.dot(camera_centre) + plane.offset));
@@ -87,24 +94,29 @@ void reproject(const FrameGeometry& frame, const SurfacePoints& points, const in
   const Eigen::Vector3f lateral_axis = axes.y.cast<float>();
   const auto along_origin = static_cast<float>(along_axis.cast<double>().dot(camera_centre));
   const auto lateral_origin = static_cast<float>(axes.y.dot(camera_centre));
+  std::size_t kept = 0;
   for (int i = 0; i < count; i += step) {
     const auto index = static_cast<std::size_t>(indices[i]);
     const Eigen::Vector3f ray = points.ray(index);
     const float t = numerator / normal.dot(ray);
     if (!(t > 0.0f) || !std::isfinite(t)) continue;
-    out.along.push_back(along_origin + t * along_axis.dot(ray));
-    out.lateral.push_back(lateral_origin + t * lateral_axis.dot(ray));
+    along[kept] = along_origin + t * along_axis.dot(ray);
+    lateral[kept] = lateral_origin + t * lateral_axis.dot(ray);
     const cv::Point& pixel = points.pixels[index];
-    out.on_border.push_back(pixel.x < margin || pixel.y < margin ||
-                            pixel.x >= image_size.width - margin ||
-                            pixel.y >= image_size.height - margin);
+    on_border[kept] = pixel.x < margin || pixel.y < margin ||
+                      pixel.x >= image_size.width - margin || pixel.y >= image_size.height - margin;
     if (with_depth_check) {
       // |t - 1| |ray| <= tolerance(|ray|), squared (no root per point).
       const float range2 = ray.squaredNorm();
       const auto tolerance = static_cast<float>(planeTolerance(range2));
-      out.on_plane.push_back((t - 1.0f) * (t - 1.0f) * range2 <= tolerance * tolerance);
+      on_plane[kept] = (t - 1.0f) * (t - 1.0f) * range2 <= tolerance * tolerance;
     }
+    ++kept;
   }
+  out.along.resize(kept);
+  out.lateral.resize(kept);
+  out.on_border.resize(kept);
+  out.on_plane.resize(with_depth_check ? kept : 0);
 }
 
 PlaneFitResult orient(PlaneFitResult fit, SurfaceClass surface, const FrameGeometry& frame) {
