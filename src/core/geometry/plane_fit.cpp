@@ -33,36 +33,19 @@ Moments moments(const std::vector<Eigen::Vector3f>& points, const IndexView& ind
                 Selected selected) {
   Moments m;
   if (indices.size() == 0) return m;
-  // One pass, centred on a point of the surface so the sums stay small (no cancellation). The
-  // scatter's six distinct entries only, and without a branch: a point not selected adds +0,
-  // which leaves every sum as it is (a sum that starts at +0 never becomes -0).
+  // One pass, centred on a point of the surface so the sums stay small (no cancellation).
   const Eigen::Vector3f reference = points[indices[0]];
-  double sx = 0.0, sy = 0.0, sz = 0.0;
-  double sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
-  int count = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < indices.size(); ++i) {
     const Eigen::Vector3f& p = points[indices[i]];
-    const bool keep = selected(p);
-    const Eigen::Vector3f q = p - reference;
-    const double dx = keep ? static_cast<double>(q.x()) : 0.0;
-    const double dy = keep ? static_cast<double>(q.y()) : 0.0;
-    const double dz = keep ? static_cast<double>(q.z()) : 0.0;
-    sx += dx;
-    sy += dy;
-    sz += dz;
-    sxx += dx * dx;
-    sxy += dy * dx;
-    sxz += dz * dx;
-    syy += dy * dy;
-    syz += dz * dy;
-    szz += dz * dz;
-    count += keep ? 1 : 0;
+    if (!selected(p)) continue;
+    const Eigen::Vector3d d = (p - reference).cast<double>();
+    sum += d;
+    scatter.noalias() += d * d.transpose();
+    ++m.count;
   }
-  m.count = count;
   if (m.count == 0) return m;
-  const Eigen::Vector3d sum(sx, sy, sz);
-  Eigen::Matrix3d scatter;
-  scatter << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   const Eigen::Vector3d mean = sum / m.count;
   m.mean = reference.cast<double>() + mean;
   m.covariance = scatter / m.count - mean * mean.transpose();

@@ -26,67 +26,6 @@ void twoQuantiles(std::vector<float>& values, double low_fraction, double high_f
   low = *low_it;
 }
 
-// Moves the values whose bin (see below) satisfies `keep` to the front of [begin, end), without
-// a branch per value; returns the end of the kept ones.
-template <typename Keep>
-float* partitionByBin(float* begin, float* end, Keep keep) {
-  float* kept = begin;
-  for (float* value = begin; value != end; ++value) {
-    const float v = *value;
-    *value = *kept;
-    *kept = v;
-    kept += keep(v) ? 1 : 0;
-  }
-  return kept;
-}
-
-// The values at ranks r1 < r2 from the bottom (low_a, low_b) and from the top (high_a, high_b)
-// of `values`, exactly as selecting them in all of the values would give, but selecting only
-// among the few that can hold them: a histogram over the values' range finds the bins of the
-// ranks, and binning is monotone in the value, so the values in lower bins are the lower ranks.
-// False (nothing moved) where the values are not all finite or the two tails' bins meet.
-bool tailRanks(std::vector<float>& values, std::size_t r1, std::size_t r2, float& low_a,
-               float& low_b, float& high_a, float& high_b) {
-  constexpr int kBins = 256;
-  const std::size_t n = values.size();
-  float lo = values[0], hi = values[0];
-  bool finite = true;
-  for (const float v : values) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-    finite = finite && std::isfinite(v);
-  }
-  if (!finite || !(hi > lo)) return false;
-  const float scale = static_cast<float>(kBins) / (hi - lo);
-  if (!std::isfinite(scale)) return false;
-  const auto bin = [lo, scale](float v) {
-    return std::min(kBins - 1, static_cast<int>((v - lo) * scale));
-  };
-  int counts[kBins] = {};
-  for (const float v : values) ++counts[bin(v)];
-  // The lowest bin whose values reach rank r2 from the bottom, and the same from the top.
-  std::size_t below = 0, above = 0;
-  int low_bin = 0, high_bin = kBins - 1;
-  while ((below += static_cast<std::size_t>(counts[low_bin])) <= r2) ++low_bin;
-  while ((above += static_cast<std::size_t>(counts[high_bin])) <= r2) --high_bin;
-  if (low_bin >= high_bin) return false;
-  float* const begin = values.data();
-  float* const end = begin + n;
-  float* const low_end = partitionByBin(begin, end, [&](float v) { return bin(v) <= low_bin; });
-  float* const high_begin =
-      partitionByBin(low_end, end, [&](float v) { return bin(v) < high_bin; });
-  std::nth_element(begin, begin + r2, low_end);
-  std::nth_element(begin, begin + r1, begin + r2);
-  low_a = begin[r1];
-  low_b = begin[r2];
-  // From the top: rank r of the tail [high_begin, end) is end - 1 - r.
-  std::nth_element(high_begin, end - 1 - r2, end);
-  std::nth_element(end - r2, end - 1 - r1, end);
-  high_a = *(end - 1 - r1);
-  high_b = *(end - 1 - r2);
-  return true;
-}
-
 }  // namespace
 
 EdgeEstimate lowerEdge(std::vector<float>& values, double low_fraction, double high_fraction) {
@@ -128,20 +67,13 @@ void bothEdges(std::vector<float>& values, EdgeEstimate& lower, EdgeEstimate& up
   const std::size_t u1 = n - 1 - r1;  // mirrored ranks from the top
   const std::size_t u2 = n - 1 - r2;
   if (!(r2 < u2)) return;
-  float tails[4];
-  if (!tailRanks(values, r1, r2, tails[0], tails[1], tails[2], tails[3])) {
-    // Partition into [0, r2) <= v[r2] <= ... <= v[u2] <= (u2, n).
-    std::nth_element(values.begin(), at(r2), values.end());
-    std::nth_element(at(r2 + 1), at(u2), values.end());
-    std::nth_element(values.begin(), at(r1), at(r2));
-    std::nth_element(at(u2 + 1), at(u1), values.end());
-    tails[0] = values[r1];
-    tails[1] = values[r2];
-    tails[2] = values[u1];
-    tails[3] = values[u2];
-  }
-  const double low_a = tails[0], low_b = tails[1];
-  const double high_a = tails[2], high_b = tails[3];
+  // Partition into [0, r2) <= v[r2] <= ... <= v[u2] <= (u2, n).
+  std::nth_element(values.begin(), at(r2), values.end());
+  std::nth_element(at(r2 + 1), at(u2), values.end());
+  std::nth_element(values.begin(), at(r1), at(r2));
+  std::nth_element(at(u2 + 1), at(u1), values.end());
+  const double low_a = values[r1], low_b = values[r2];
+  const double high_a = values[u1], high_b = values[u2];
   const double gap = static_cast<double>(r2 - r1);
   lower.edge = low_a - (low_b - low_a) / gap * (static_cast<double>(r1) + 0.5);
   lower.band = low_b - low_a;

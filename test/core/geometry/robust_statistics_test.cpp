@@ -80,8 +80,8 @@ void sortedEdges(std::vector<float> values, EdgeEstimate& lower, EdgeEstimate& u
 }
 
 TEST(RobustStatistics, BothEdgesSelectExactlyTheSortedRanks) {
-  // Uneven samples with repeated values, a far outlier cluster (most values in one histogram
-  // bin) and a constant run: each edge equals the one from the sorted values, bit for bit.
+  // Uneven samples with repeated values, a far outlier cluster and a constant run with a few
+  // values below it: each edge equals the one from the sorted values, bit for bit.
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> uniform(-3.0f, 5.0f);
   std::vector<std::vector<float>> cases(4);
