@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -47,15 +48,25 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
   max_gap = std::max(max_gap, 0);
   cell_.resize(static_cast<std::size_t>(n));
   bool raster = true;
+  // A power-of-two stride (the usual one) divides by a shift: two integer divisions per point
+  // cost more than the rest of this loop. Rounded towards zero like `/` for negative values too.
+  int stride_shift = 0;
+  while (stride_shift < 30 && (1 << (stride_shift + 1)) <= stride) ++stride_shift;
+  const bool shift_divides = (1 << stride_shift) == stride;
+  const int round_up = stride - 1;
+  const auto divide = [&](int value) {
+    return shift_divides ? (value + ((value >> 31) & round_up)) >> stride_shift : value / stride;
+  };
+  int previous = std::numeric_limits<int>::min();  // the last cell, kept out of memory
   for (int i = 0; i < n; ++i) {
     const cv::Point& pixel = points.pixels[static_cast<std::size_t>(i)];
-    const int row = stride == 1 ? pixel.y : pixel.y / stride;
-    const int col = stride == 1 ? pixel.x : pixel.x / stride;
+    const int row = divide(pixel.y);
+    const int col = divide(pixel.x);
     // Columns and rows are below 2^15 for any depth image.
-    cell_[static_cast<std::size_t>(i)] = (row << 15) | col;
-    if (i > 0 && cell_[static_cast<std::size_t>(i)] < cell_[static_cast<std::size_t>(i) - 1]) {
-      raster = false;
-    }
+    const int cell = (row << 15) | col;
+    cell_[static_cast<std::size_t>(i)] = cell;
+    raster = raster && cell >= previous;
+    previous = cell;
   }
   sorted_.resize(static_cast<std::size_t>(n));
   std::iota(sorted_.begin(), sorted_.end(), 0);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace stairnet {
 namespace {
@@ -91,13 +92,21 @@ int WallVoteFilter::apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& 
     int a = find(static_cast<int>(i));
     const int* index = riser_of_cell_.data() + static_cast<std::size_t>(cell.row) * padded_cols +
                        kReach + cell.col;
+    // The neighbours to visit, found without a branch: a riser there (none in the padding)
+    // that `a`, the root, does not parent directly. Cells of one surface need no test (the tests
+    // only gate a merge), and a cell `a` parents stays on this cell's surface through the
+    // merges below, which only grow it.
+    std::uint32_t pending = 0;
     for (std::size_t j = 0; j < kNeighbourCount; ++j) {
+      const int other = index[neighbour_offsets[j]];
+      const bool visit = other >= 0 && parent[other >= 0 ? other : a] != a;
+      pending |= static_cast<std::uint32_t>(visit) << j;
+    }
+    while (pending != 0) {
+      const auto j = static_cast<std::size_t>(__builtin_ctz(pending));
+      pending &= pending - 1;
       const Neighbour& offset = kNeighbours[j];
       const int other = index[neighbour_offsets[j]];
-      if (other < 0) continue;  // no riser there, or beyond the grid (the padding)
-      // Cells of one surface already need no test (the tests only gate a merge). `a` is a root
-      // throughout, so a cell it parents directly is on its surface without a walk.
-      if (parent[other] == a) continue;
       const int b = find(other);
       if (a == b) continue;
       const RiserCell& neighbour = risers_[static_cast<std::size_t>(other)];
