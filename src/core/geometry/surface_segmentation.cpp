@@ -55,6 +55,7 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
   const bool shift_divides = (1 << stride_shift) == stride;
   const int round_up = stride - 1;
   const auto divide = [&](int value) {
+    if (stride == 1) return value;
     return shift_divides ? (value + ((value >> 31) & round_up)) >> stride_shift : value / stride;
   };
   int previous = std::numeric_limits<int>::min();  // the last cell, kept out of memory
