@@ -1,209 +1,36 @@
 #include "stairnet/geometry/foothold_depth_check.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
+#include "tread_line_scan.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "stairnet/depth_pixel.hpp"
-#include "stairnet/geometry/depth_tolerance.hpp"
 
 namespace stairnet {
 
 namespace {
 
-// Scan lines (rows across the climb for the front, columns along it for the sides) are this far
-// apart; points on a line this far apart, in stretches of at most kSegmentLength (a nosing
-// misplaced by a yaw error overruns at one end only).
-constexpr double kLineStep = 0.005;
-// Lines across the region, for the band the depth sees, this far apart.
-constexpr double kBandStep = 0.01;
+using foothold_scan::EdgeScan;
+using foothold_scan::edgeTrim;
+using foothold_scan::kScanStart;
+using foothold_scan::LineState;
+using foothold_scan::LineVerdict;
+using foothold_scan::TreadPlaneSampler;
+
+// Points on a line this far apart, in stretches of at most kSegmentLength (a nosing misplaced
+// by a yaw error overruns at one end only).
 constexpr double kFrontPointSpacing = 0.01;
 constexpr double kSidePointSpacing = 0.005;
 constexpr double kSegmentLength = 0.3;
+// Lines across the region, for the band the depth sees, this far apart.
+constexpr double kBandStep = 0.01;
 // The interior grid that gives the region's own verdict and the plane's offset in the depth.
 constexpr double kInteriorSpacing = 0.02;
-// A line is judged off the plane when the median of its residuals exceeds
-// kThresholdScale * planeTolerance / sqrt(n) + kThresholdFloor (the median's noise shrinks with
-// the number of points; the floor covers a slightly tilted plane fit).
-constexpr double kThresholdScale = 1.6;
-constexpr double kThresholdFloor = 0.004;
-// How far the fitted tread plane may sit from the true one (metres, along its normal). Along a
-// ray that meets the plane at a grazing angle this becomes a large depth difference.
-constexpr double kPlaneHeightError = 0.005;
-// Past a nosing or a side the residual grows at least 0.8 m per metre (the ray meets the riser
-// or the ground behind the edge), so a line found off by its threshold may lie up to
-// kLagPerResidual * threshold past the edge; the ring reaches kScanSlack beyond the margin, so
-// that even at 3 m (a lag of about 4 cm) a tread that goes on past the margin shows it.
-constexpr double kLagPerResidual = 1.25;
-constexpr double kScanSlack = 0.08;
-// A growing residual passes the threshold by at most a line step's growth (under a centimetre)
-// plus noise; one this far above it has jumped.
-constexpr double kJumpFactor = 2.0;
-constexpr double kJumpMargin = 0.02;
-// Scans start this far inside the region (at most half its extent).
-constexpr double kScanStart = 0.06;
-// A line with fewer valid points than this share tells nothing (holes are unknown).
-constexpr double kMinValidShare = 0.3;
-constexpr int kMinValidPoints = 3;
 // The plane's offset in the depth needs this many of the region's points on it.
 constexpr std::size_t kMinPlanePoints = 10;
-// Rays meeting the tread plane at less than this angle's sine (6 degrees) read nothing of it:
-// the plane's own height error alone would be 5 cm of depth there. A camera less than
-// kMinViewHeight above the plane sees no tread at all (the tread above it shows its riser).
-constexpr double kMinIncidenceSine = 0.1;
+// A camera less than kMinViewHeight above the plane sees no tread at all (the tread above it
+// shows its riser).
 constexpr double kMinViewHeight = 0.03;
-
-enum class LineState { kUnknown, kOnPlane, kFarther, kNearer };
-
-struct LineVerdict {
-  LineState state = LineState::kUnknown;
-  double threshold = 0.0;
-  double residual = 0.0;  // the median, metres
-};
-
-// Samples a region's tread plane in the depth image, in region coordinates: u along the climb
-// from the region's front edge, v sideways from its right (nosing_start side) edge.
-class TreadPlaneSampler {
- public:
-  TreadPlaneSampler(const FootholdDepthView& view, const Plane& tread_plane,
-                    const Foothold& foothold)
-      : depth_(*view.depth),
-        intrinsics_(view.intrinsics),
-        camera_from_frame_(view.frame_from_camera.inverse()),
-        plane_(tread_plane),
-        plane_in_camera_(tread_plane.transformed(camera_from_frame_)),
-        origin_(foothold.region[0]),
-        climb_((foothold.region[1] - foothold.region[0]) / foothold.depth),
-        lateral_((foothold.region[3] - foothold.region[0]) / foothold.width) {}
-
-  // Measured minus plane depth (metres, camera z) of the pixel that sees the plane at (u, v),
-  // and the depth tolerance there: the sensor's (planeTolerance) plus the plane's own error
-  // along that ray; false where unknown (behind the camera, outside the image, no depth).
-  bool residual(double u, double v, double& residual, double& tolerance) const {
-    double plane_z;
-    Eigen::Vector3d point = origin_ + u * climb_ + v * lateral_;
-    point -= plane_.signedDistance(point) * plane_.normal;
-    const Eigen::Vector3d in_camera = camera_from_frame_ * point;
-    if (!(in_camera.z() > 0.05)) return false;
-    const int col = static_cast<int>(
-        std::lround(intrinsics_.fx * in_camera.x() / in_camera.z() + intrinsics_.cx));
-    const int row = static_cast<int>(
-        std::lround(intrinsics_.fy * in_camera.y() / in_camera.z() + intrinsics_.cy));
-    const float measured = depthMetres(depth_, col, row);
-    if (!isValidDepth(measured)) return false;
-    const Eigen::Vector3d ray((col - intrinsics_.cx) / intrinsics_.fx,
-                              (row - intrinsics_.cy) / intrinsics_.fy, 1.0);
-    const double incidence = std::abs(plane_in_camera_.normal.dot(ray));
-    if (!(incidence >= kMinIncidenceSine * ray.norm())) return false;
-    plane_z = plane_in_camera_.rayParameter(Eigen::Vector3d::Zero(), ray);
-    if (!(plane_z > 0.0)) return false;
-    residual = measured - plane_z;
-    tolerance = planeTolerance(plane_z * plane_z) + kPlaneHeightError / incidence;
-    return true;
-  }
-
-  // The verdict on `count` points from (u, v) in steps of (du, dv), residuals less `offset`.
-  LineVerdict line(double u, double v, double du, double dv, int count, double offset) {
-    residuals_.clear();
-    double tolerance_sum = 0.0;
-    for (int i = 0; i < count; ++i) {
-      double r, tolerance;
-      if (!residual(u + i * du, v + i * dv, r, tolerance)) continue;
-      residuals_.push_back(r - offset);
-      tolerance_sum += tolerance;
-    }
-    LineVerdict verdict;
-    const int valid = static_cast<int>(residuals_.size());
-    if (valid < kMinValidPoints || valid < kMinValidShare * count) return verdict;
-    verdict.threshold =
-        kThresholdScale * tolerance_sum / valid / std::sqrt(valid) + kThresholdFloor;
-    const double middle = upperMedian(residuals_);
-    verdict.residual = middle;
-    verdict.state = middle > verdict.threshold    ? LineState::kFarther
-                    : middle < -verdict.threshold ? LineState::kNearer
-                                                  : LineState::kOnPlane;
-    return verdict;
-  }
-
- private:
-  const cv::Mat& depth_;
-  const PinholeIntrinsics& intrinsics_;
-  Eigen::Isometry3d camera_from_frame_;
-  Plane plane_, plane_in_camera_;
-  Eigen::Vector3d origin_, climb_, lateral_;
-  std::vector<double> residuals_;
-};
-
-// What one scan found: how far to move the edge in (0: the support reaches past the margin, or
-// nothing was seen), -1 where no line of the region is on the tread; and whether the depth
-// showed the edge or the support past the margin (false: holes, hidden, out of view).
-struct EdgeScan {
-  double trim = 0.0;
-  bool verified = false;
-  bool seen = false;  // any line of the scan had depth on it
-};
-
-// The lines of one scan: line_at(offset) at `offset` metres inside the region's edge (negative:
-// in the ring outside it), up to `extent` (the region's far side).
-template <typename LineAt>
-EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bool nearer_is_edge) {
-  EdgeScan scan;
-  LineVerdict verdict = line_at(start);
-  // Out of view or in a hole this far in (a side said to be at the image border may not be):
-  // the scan starts at the first line the depth sees, up to the region's middle.
-  while (verdict.state == LineState::kUnknown && start + kLineStep < 0.5 * extent) {
-    start += kLineStep;
-    verdict = line_at(start);
-  }
-  scan.seen = verdict.state != LineState::kUnknown;
-  if (nearer_is_edge && verdict.state == LineState::kUnknown) return scan;
-  // A wall is nearer than the tread beside it, but so is anything hiding the tread: nearer
-  // counts as an edge only for sides, and in the ring only past a line on the tread.
-  const auto is_edge = [&](const LineVerdict& line) {
-    return line.state == LineState::kFarther ||
-           (nearer_is_edge && line.state == LineState::kNearer);
-  };
-  // The edge lies between the line judged off and the one before it. Where the residual grows
-  // with the distance past the edge (a riser behind a nosing), the first line off lies up to
-  // the threshold's lag past it; a residual far above the threshold is a jump (a lower tread,
-  // the ground beside the flight, a wall), which the lines cannot lag.
-  const auto gradual_lag = [](const LineVerdict& line) {
-    return kLineStep + kLagPerResidual * line.threshold;
-  };
-  const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
-    const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
-    const double lag = jump ? kLineStep : gradual_lag(verdict);
-    scan.trim = std::max(0.0, edge_offset + lag + margin);
-    scan.verified = true;
-    return scan;
-  };
-  // A front hidden this far in is unverified; a side that starts on something nearer has
-  // spilled onto a wall (or whatever hides the tread there) and moves in like one that starts
-  // beyond the tread.
-  if (verdict.state == LineState::kNearer && !nearer_is_edge) return scan;
-  if (verdict.state == LineState::kFarther || verdict.state == LineState::kNearer) {
-    // Already off the tread this far inside: the support begins further in.
-    for (double offset = start + kLineStep; offset < extent; offset += kLineStep) {
-      const LineVerdict inner = line_at(offset);
-      if (inner.state == LineState::kOnPlane) return trim_after(offset - kLineStep, verdict);
-      if (inner.state != LineState::kUnknown) verdict = inner;
-    }
-    scan.trim = -1.0;
-    scan.verified = true;
-    return scan;
-  }
-  for (double offset = start - kLineStep; offset >= -(margin + kScanSlack); offset -= kLineStep) {
-    verdict = line_at(offset);
-    scan.seen = scan.seen || verdict.state != LineState::kUnknown;
-    if (is_edge(verdict)) return trim_after(offset, verdict);
-    // The tread seen on its plane past the margin: the support reaches that far.
-    // (A line up to the threshold's lag past an edge may still read on the plane.)
-    if (verdict.state == LineState::kOnPlane && offset <= -(margin + gradual_lag(verdict))) {
-      scan.verified = true;
-    }
-  }
-  return scan;
-}
 
 // A region nothing could check is withheld, unless it is flagged for a reason already.
 void markNotSeen(Foothold& foothold) {
@@ -211,12 +38,12 @@ void markNotSeen(Foothold& foothold) {
     foothold.status = FootholdStatus::kNotSeen;
 }
 
-void rebuildRegion(Foothold& foothold, double front, double right, double left,
+void rebuildRegion(Foothold& foothold, double front, double back, double right, double left,
                    const FootholdParams& params) {
   const Eigen::Vector3d origin = foothold.region[0];
   const Eigen::Vector3d climb = (foothold.region[1] - origin) / foothold.depth;
   const Eigen::Vector3d lateral = (foothold.region[3] - origin) / foothold.width;
-  const double depth = foothold.depth - front;
+  const double depth = foothold.depth - front - back;
   const double width = foothold.width - right - left;
   if (!(depth > 0.0) || !(width > 0.0)) {
     foothold.has_region = false;
@@ -252,7 +79,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     markNotSeen(foothold);
     return;
   }
-  TreadPlaneSampler sampler(view, plane, foothold);
+  TreadPlaneSampler sampler(*view.depth, view.intrinsics, view.frame_from_camera, plane, foothold);
 
   // The region's own pixels: their offset from the plane (the fit's bias), and whether most of
   // them see past it (the region is not over this tread at all).
@@ -350,7 +177,26 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     front_unchecked = front_unchecked || (scan.seen && !scan.verified);
   }
 
-  if (front > 0.0 || right > 0.0 || left > 0.0) rebuildRegion(foothold, front, right, left, params);
+  // The back, where the camera faces the next riser (a descending flight's tread hides its
+  // back behind the step above, which no depth can check). Only where the depth shows the riser
+  // (or a drop) does the back move in: a back edge not seen keeps the lattice's, and the lag of
+  // a riser not met would cost most treads centimetres.
+  double back = 0.0;
+  const Eigen::Vector3d climb = (foothold.region[1] - foothold.region[0]) / depth;
+  const bool faces_riser =
+      climb.dot(foothold.region[1] - view.frame_from_camera.translation()) > 0.0;
+  for (int s = 0; s < front_segments && front_width > 0.0 && faces_riser; ++s) {
+    const double v0 = right + s * front_segment;
+    const EdgeScan scan = edgeTrim(
+        [&](double inside) {
+          return sampler.line(depth - inside, v0, 0.0, front_spacing, front_points, offset);
+        },
+        std::min(kScanStart, 0.5 * depth), depth, params.back_margin, true);
+    if (scan.verified && scan.trim > 0.0) back = std::max(back, scan.trim);
+  }
+
+  if (front > 0.0 || back > 0.0 || right > 0.0 || left > 0.0)
+    rebuildRegion(foothold, front, back, right, left, params);
   // A region is usable only where the depth showed its front and its sides (or the view ends).
   if (foothold.has_region && (!front_checked || front_unchecked || !sides_checked))
     markNotSeen(foothold);

@@ -1,0 +1,108 @@
+#include "tread_line_scan.hpp"
+
+#include "stairnet/depth_pixel.hpp"
+#include "stairnet/geometry/depth_tolerance.hpp"
+#include "stairnet/geometry/robust_statistics.hpp"
+
+namespace stairnet {
+namespace foothold_scan {
+
+namespace {
+
+// A line is judged off the plane when the median of its residuals exceeds
+// kThresholdScale * planeTolerance / sqrt(n) + kThresholdFloor (the median's noise shrinks with
+// the number of points; the floor covers a slightly tilted plane fit).
+constexpr double kThresholdScale = 1.6;
+constexpr double kThresholdFloor = 0.004;
+// How far the fitted tread plane may sit from the true one (metres, along its normal). Along a
+// ray that meets the plane at a grazing angle this becomes a large depth difference.
+constexpr double kPlaneHeightError = 0.005;
+// A line with fewer valid points than this share tells nothing (holes are unknown).
+constexpr double kMinValidShare = 0.3;
+constexpr int kMinValidPoints = 3;
+// Rays meeting the tread plane at less than this angle's sine (6 degrees) read nothing of it:
+// the plane's own height error alone would be 5 cm of depth there.
+constexpr double kMinIncidenceSine = 0.1;
+// The pixel footprint across a line is measured over this distance on the plane.
+constexpr double kFootprintProbe = 0.01;
+
+}  // namespace
+
+TreadPlaneSampler::TreadPlaneSampler(const cv::Mat& depth, const PinholeIntrinsics& intrinsics,
+                                     const Eigen::Isometry3d& frame_from_camera,
+                                     const Plane& tread_plane, const Foothold& foothold)
+    : depth_(depth),
+      intrinsics_(intrinsics),
+      camera_from_frame_(frame_from_camera.inverse()),
+      plane_(tread_plane),
+      plane_in_camera_(tread_plane.transformed(camera_from_frame_)),
+      origin_(foothold.region[0]),
+      climb_((foothold.region[1] - foothold.region[0]) / foothold.depth),
+      lateral_((foothold.region[3] - foothold.region[0]) / foothold.width) {}
+
+Eigen::Vector3d TreadPlaneSampler::point(double u, double v) const {
+  Eigen::Vector3d point = origin_ + u * climb_ + v * lateral_;
+  return point - plane_.signedDistance(point) * plane_.normal;
+}
+
+bool TreadPlaneSampler::pixelOf(const Eigen::Vector3d& point, Eigen::Vector2d& pixel) const {
+  const Eigen::Vector3d in_camera = camera_from_frame_ * point;
+  if (!(in_camera.z() > 0.05)) return false;
+  pixel = Eigen::Vector2d(intrinsics_.fx * in_camera.x() / in_camera.z() + intrinsics_.cx,
+                          intrinsics_.fy * in_camera.y() / in_camera.z() + intrinsics_.cy);
+  return true;
+}
+
+bool TreadPlaneSampler::residual(double u, double v, double& residual, double& tolerance) const {
+  Eigen::Vector2d pixel;
+  if (!pixelOf(point(u, v), pixel)) return false;
+  const int col = static_cast<int>(std::lround(pixel.x()));
+  const int row = static_cast<int>(std::lround(pixel.y()));
+  const float measured = depthMetres(depth_, col, row);
+  if (!isValidDepth(measured)) return false;
+  const Eigen::Vector3d ray((col - intrinsics_.cx) / intrinsics_.fx,
+                            (row - intrinsics_.cy) / intrinsics_.fy, 1.0);
+  const double incidence = std::abs(plane_in_camera_.normal.dot(ray));
+  if (!(incidence >= kMinIncidenceSine * ray.norm())) return false;
+  const double plane_z = plane_in_camera_.rayParameter(Eigen::Vector3d::Zero(), ray);
+  if (!(plane_z > 0.0)) return false;
+  residual = measured - plane_z;
+  tolerance = planeTolerance(plane_z * plane_z) + kPlaneHeightError / incidence;
+  return true;
+}
+
+LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, int count,
+                                    double offset) {
+  residuals_.clear();
+  double tolerance_sum = 0.0;
+  for (int i = 0; i < count; ++i) {
+    double r, tolerance;
+    if (!residual(u + i * du, v + i * dv, r, tolerance)) continue;
+    residuals_.push_back(r - offset);
+    tolerance_sum += tolerance;
+  }
+  LineVerdict verdict;
+  const int valid = static_cast<int>(residuals_.size());
+  if (valid < kMinValidPoints || valid < kMinValidShare * count) return verdict;
+  verdict.threshold = kThresholdScale * tolerance_sum / valid / std::sqrt(valid) + kThresholdFloor;
+  const double middle = upperMedian(residuals_);
+  verdict.residual = middle;
+  verdict.state = middle > verdict.threshold    ? LineState::kFarther
+                  : middle < -verdict.threshold ? LineState::kNearer
+                                                : LineState::kOnPlane;
+  // Across the line: along v for a line along u (a side's), along u for one along v.
+  const double mid_u = u + 0.5 * (count - 1) * du, mid_v = v + 0.5 * (count - 1) * dv;
+  const bool along_u = std::abs(du) > std::abs(dv);
+  Eigen::Vector2d a, b;
+  if (pixelOf(point(mid_u, mid_v), a) &&
+      pixelOf(point(mid_u + (along_u ? 0.0 : kFootprintProbe),
+                    mid_v + (along_u ? kFootprintProbe : 0.0)),
+              b) &&
+      (b - a).norm() > 0.0) {
+    verdict.pixel = kFootprintProbe / (b - a).norm();
+  }
+  return verdict;
+}
+
+}  // namespace foothold_scan
+}  // namespace stairnet

@@ -1,0 +1,172 @@
+#pragma once
+
+// Lines of points on a foothold's tread plane, read in the depth image, and the scan that finds
+// where the depth's support of an edge ends (checkFootholdsAgainstDepth's internals; not
+// installed).
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "stairnet/camera_intrinsics.hpp"
+#include "stairnet/geometry/footholds.hpp"
+#include "stairnet/geometry/plane.hpp"
+
+namespace stairnet {
+namespace foothold_scan {
+
+// Scan lines (rows across the climb for the front and back, columns along it for the sides)
+// are this far apart.
+constexpr double kLineStep = 0.005;
+// Before a scan goes outward from its start, lines from the region's middle to the start, this
+// far apart, must not be off the tread: a support that ends further in (a side spilled far
+// onto a sloped surface that crosses the tread's plane near the region's edge) is found there.
+constexpr double kInnerStep = 0.02;
+// Past a nosing or a side the residual grows at least 0.8 m per metre (the ray meets the riser
+// or the ground behind the edge), so a line found off by its threshold may lie up to
+// kLagPerResidual * threshold past the edge; the ring reaches kScanSlack beyond the margin, so
+// that even at 3 m (a lag of about 4 cm) a tread that goes on past the margin shows it.
+constexpr double kLagPerResidual = 1.25;
+constexpr double kScanSlack = 0.08;
+// A growing residual passes the threshold by at most a line step's growth (under a centimetre)
+// plus noise; one this far above it has jumped.
+constexpr double kJumpFactor = 2.0;
+constexpr double kJumpMargin = 0.02;
+// Scans start this far inside the region (at most half its extent).
+constexpr double kScanStart = 0.06;
+
+enum class LineState { kUnknown, kOnPlane, kFarther, kNearer };
+
+struct LineVerdict {
+  LineState state = LineState::kUnknown;
+  double threshold = 0.0;
+  double residual = 0.0;  // the median, metres
+  // Metres of the plane one pixel covers across the line (the scan's direction): a jump is
+  // found to within half of it.
+  double pixel = 0.0;
+};
+
+// Samples a region's tread plane in the depth image, in region coordinates: u along the climb
+// from the region's front edge, v sideways from its right (nosing_start side) edge.
+class TreadPlaneSampler {
+ public:
+  TreadPlaneSampler(const cv::Mat& depth, const PinholeIntrinsics& intrinsics,
+                    const Eigen::Isometry3d& frame_from_camera, const Plane& tread_plane,
+                    const Foothold& foothold);
+
+  // Measured minus plane depth (metres, camera z) of the pixel that sees the plane at (u, v),
+  // and the depth tolerance there: the sensor's (planeTolerance) plus the plane's own error
+  // along that ray; false where unknown (behind the camera, outside the image, no depth).
+  bool residual(double u, double v, double& residual, double& tolerance) const;
+
+  // The verdict on `count` points from (u, v) in steps of (du, dv), residuals less `offset`.
+  LineVerdict line(double u, double v, double du, double dv, int count, double offset);
+
+  // The point (u, v) on the plane, in the region's frame.
+  Eigen::Vector3d point(double u, double v) const;
+
+ private:
+  bool pixelOf(const Eigen::Vector3d& point, Eigen::Vector2d& pixel) const;
+
+  const cv::Mat& depth_;
+  const PinholeIntrinsics& intrinsics_;
+  Eigen::Isometry3d camera_from_frame_;
+  Plane plane_, plane_in_camera_;
+  Eigen::Vector3d origin_, climb_, lateral_;
+  std::vector<double> residuals_;
+};
+
+// What one scan found: how far to move the edge in (0: the support reaches past the margin, or
+// nothing was seen), -1 where no line of the region is on the tread; and whether the depth
+// showed the edge or the support past the margin (false: holes, hidden, out of view).
+struct EdgeScan {
+  double trim = 0.0;
+  bool verified = false;
+  bool seen = false;  // any line of the scan had depth on it
+};
+
+// The lines of one scan: line_at(offset) at `offset` metres inside the region's edge (negative:
+// in the ring outside it), up to `extent` (the region's far side). nearer_is_edge: a nearer
+// surface ends the support (a wall beside a side, the riser behind a back edge); for a front it
+// is something hiding the tread.
+template <typename LineAt>
+EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bool nearer_is_edge) {
+  EdgeScan scan;
+  LineVerdict verdict = line_at(start);
+  // Out of view or in a hole this far in (a side said to be at the image border may not be):
+  // the scan starts at the first line the depth sees, up to the region's middle.
+  while (verdict.state == LineState::kUnknown && start + kLineStep < 0.5 * extent) {
+    start += kLineStep;
+    verdict = line_at(start);
+  }
+  scan.seen = verdict.state != LineState::kUnknown;
+  if (nearer_is_edge && verdict.state == LineState::kUnknown) return scan;
+  // A wall is nearer than the tread beside it, but so is anything hiding the tread: nearer
+  // counts as an edge only for sides, and in the ring only past a line on the tread.
+  const auto is_edge = [&](const LineVerdict& line) {
+    return line.state == LineState::kFarther ||
+           (nearer_is_edge && line.state == LineState::kNearer);
+  };
+  // On the tread at the start: the support must reach it from the region's middle (lines off
+  // the tread nearest the middle are where the support really ends; two in a row, as one line
+  // in a hundred is off by noise alone).
+  if (verdict.state == LineState::kOnPlane) {
+    bool outer_off = false;
+    for (double offset = start + kInnerStep; offset < 0.5 * extent; offset += kInnerStep) {
+      const LineVerdict inner = line_at(offset);
+      const bool off = is_edge(inner);
+      if (off && outer_off) {
+        start = offset;
+        verdict = inner;
+      }
+      outer_off = off;
+    }
+  }
+  // The edge lies between the line judged off and the one before it. Where the residual grows
+  // with the distance past the edge (a riser behind a nosing), the first line off lies up to
+  // the threshold's lag past it; a residual far above the threshold is a jump (a lower tread,
+  // the ground beside the flight, a wall), which the lines cannot lag, but a line's median
+  // turns only once half its pixels are past the edge: half a pixel.
+  const auto gradual_lag = [](const LineVerdict& line) {
+    return kLineStep + kLagPerResidual * line.threshold;
+  };
+  const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
+    const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
+    const double lag = jump ? kLineStep + 0.5 * verdict.pixel : gradual_lag(verdict);
+    scan.trim = std::max(0.0, edge_offset + lag + margin);
+    scan.verified = true;
+    return scan;
+  };
+  // A front hidden this far in is unverified; a side that starts on something nearer has
+  // spilled onto a wall (or whatever hides the tread there) and moves in like one that starts
+  // beyond the tread.
+  if (verdict.state == LineState::kNearer && !nearer_is_edge) return scan;
+  if (verdict.state == LineState::kFarther || verdict.state == LineState::kNearer) {
+    // Already off the tread this far inside: the support begins further in.
+    for (double offset = start + kLineStep; offset < extent; offset += kLineStep) {
+      const LineVerdict inner = line_at(offset);
+      if (inner.state == LineState::kOnPlane) return trim_after(offset - kLineStep, verdict);
+      if (inner.state != LineState::kUnknown) verdict = inner;
+    }
+    scan.trim = -1.0;
+    scan.verified = true;
+    return scan;
+  }
+  for (double offset = start - kLineStep; offset >= -(margin + kScanSlack); offset -= kLineStep) {
+    verdict = line_at(offset);
+    scan.seen = scan.seen || verdict.state != LineState::kUnknown;
+    if (is_edge(verdict)) return trim_after(offset, verdict);
+    // The tread seen on its plane past the margin: the support reaches that far.
+    // (A line up to the threshold's lag past an edge may still read on the plane.)
+    if (verdict.state == LineState::kOnPlane && offset <= -(margin + gradual_lag(verdict))) {
+      scan.verified = true;
+    }
+  }
+  return scan;
+}
+
+}  // namespace foothold_scan
+}  // namespace stairnet
