@@ -61,7 +61,8 @@ void rebuildRegion(Foothold& foothold, double front, double back, double right, 
   foothold.centre_end = corner(0.5 * depth, width);
   foothold.depth = depth;
   foothold.width = width;
-  if (depth < params.min_depth) foothold.status = FootholdStatus::kTooShallow;
+  if (depth < params.min_depth || width < params.min_depth)
+    foothold.status = FootholdStatus::kTooShallow;
 }
 
 void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,

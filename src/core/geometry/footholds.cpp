@@ -106,7 +106,8 @@ void computeFootholds(const StairEstimate& estimate, const FootholdParams& param
     const double middle = 0.5 * (x0 + x1);
     foothold.centre_start = corner(middle, y0);
     foothold.centre_end = corner(middle, y1);
-    if (foothold.depth < params.min_depth) {
+    // A foot needs min_depth both ways: a sliver between a side and the border is no foothold.
+    if (foothold.depth < params.min_depth || foothold.width < params.min_depth) {
       foothold.status = FootholdStatus::kTooShallow;
     } else if (sigma.nosing > kMaxEdgeStddev || (!back_hidden && sigma.back > kMaxEdgeStddev)) {
       foothold.status = FootholdStatus::kUncertain;

@@ -34,6 +34,7 @@ TreadPlaneSampler::TreadPlaneSampler(const cv::Mat& depth, const PinholeIntrinsi
     : depth_(depth),
       intrinsics_(intrinsics),
       camera_from_frame_(frame_from_camera.inverse()),
+      camera_(frame_from_camera.translation()),
       plane_(tread_plane),
       plane_in_camera_(tread_plane.transformed(camera_from_frame_)),
       origin_(foothold.region[0]),
@@ -100,6 +101,13 @@ LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, in
               b) &&
       (b - a).norm() > 0.0) {
     verdict.pixel = kFootprintProbe / (b - a).norm();
+  }
+  // Only a front's or back's lines know the surface past their edge (the riser); past a side
+  // lies the ground or a wall, or a sloped side at any angle.
+  if (!along_u) {
+    const Eigen::Vector3d mid = point(mid_u, mid_v);
+    const double across = std::abs(climb_.dot(mid - camera_));
+    if (across > 0.0) verdict.growth = (camera_from_frame_ * mid).z() / across;
   }
   return verdict;
 }

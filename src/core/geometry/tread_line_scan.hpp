@@ -29,7 +29,8 @@ constexpr double kInnerStep = 0.02;
 // or the ground behind the edge), so a line found off by its threshold may lie up to
 // kLagPerResidual * threshold past the edge; the ring reaches kScanSlack beyond the margin, so
 // that even at 3 m (a lag of about 4 cm) a tread that goes on past the margin shows it.
-constexpr double kLagPerResidual = 1.25;
+constexpr double kMinGrowth = 0.8;
+constexpr double kMaxGrowth = 1.0;
 constexpr double kScanSlack = 0.08;
 // A growing residual passes the threshold by at most a line step's growth (under a centimetre)
 // plus noise; one this far above it has jumped.
@@ -47,6 +48,9 @@ struct LineVerdict {
   // Metres of the plane one pixel covers across the line (the scan's direction): a jump is
   // found to within half of it.
   double pixel = 0.0;
+  // How fast the residual grows past an edge across the line (metres of depth per metre): the
+  // ray past the edge meets the riser or wall through it, z / (distance to it across the line).
+  double growth = 0.0;
 };
 
 // Samples a region's tread plane in the depth image, in region coordinates: u along the climb
@@ -74,6 +78,7 @@ class TreadPlaneSampler {
   const cv::Mat& depth_;
   const PinholeIntrinsics& intrinsics_;
   Eigen::Isometry3d camera_from_frame_;
+  Eigen::Vector3d camera_;
   Plane plane_, plane_in_camera_;
   Eigen::Vector3d origin_, climb_, lateral_;
   std::vector<double> residuals_;
@@ -131,11 +136,11 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
   // the ground beside the flight, a wall), which the lines cannot lag, but a line's median
   // turns only once half its pixels are past the edge: half a pixel.
   const auto gradual_lag = [](const LineVerdict& line) {
-    return kLineStep + kLagPerResidual * line.threshold;
+    return kLineStep + line.threshold / std::clamp(line.growth, kMinGrowth, kMaxGrowth);
   };
   const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
     const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
-    const double lag = jump ? kLineStep + 0.5 * verdict.pixel : gradual_lag(verdict);
+    const double lag = jump ? kLineStep + verdict.pixel : gradual_lag(verdict);
     scan.trim = std::max(0.0, edge_offset + lag + margin);
     scan.verified = true;
     return scan;
