@@ -115,14 +115,14 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
     return line.state == LineState::kFarther ||
            (nearer_is_edge && line.state == LineState::kNearer);
   };
-  // On the tread at the start: the support must reach it from the region's middle (lines off
-  // the tread nearest the middle are where the support really ends; two in a row, as one line
-  // in a hundred is off by noise alone).
+  // On the tread at the start: the support must reach it from the region's middle (lines
+  // beyond the tread nearest the middle are where the support really ends; two in a row, as one
+  // line in a hundred is off by noise alone). Nearer inside the region is whatever hides it.
   if (verdict.state == LineState::kOnPlane) {
     bool outer_off = false;
     for (double offset = start + kInnerStep; offset < 0.5 * extent; offset += kInnerStep) {
       const LineVerdict inner = line_at(offset);
-      const bool off = is_edge(inner);
+      const bool off = inner.state == LineState::kFarther;
       if (off && outer_off) {
         start = offset;
         verdict = inner;

@@ -20,6 +20,9 @@ constexpr double kNosingX = 1.5, kBackX = 1.78, kRise = 0.17, kHalfWidth = 0.5;
 struct Scene {
   bool wall = false;
   bool plate = false;  // x = 1.3, |y| <= 0.1, z up to 0.6: hides part of tread 1
+  // A ledge beside the flight at tread 1's height, 0.75 <= -y <= 1 (the floor between it and
+  // the flight's right side at y = -0.5).
+  bool ledge = false;
 };
 
 struct Box {
@@ -73,6 +76,7 @@ cv::Mat render(const Scene& scene, const Camera& c) {
   };
   if (scene.wall) boxes.push_back({{0.5, kHalfWidth, 0.0}, {10.0, kHalfWidth + 0.1, 2.0}});
   if (scene.plate) boxes.push_back({{1.3, -0.1, 0.0}, {1.31, 0.1, 0.6}});
+  if (scene.ledge) boxes.push_back({{kNosingX, -1.0, 0.0}, {kBackX, -0.75, kRise}});
   cv::Mat depth(c.intrinsics.height, c.intrinsics.width, CV_32FC1, cv::Scalar(0.0f));
   const Eigen::Vector3d origin = c.frame_from_camera.translation();
   for (int row = 0; row < depth.rows; ++row) {
@@ -95,14 +99,14 @@ cv::Mat render(const Scene& scene, const Camera& c) {
 // pixel can be half a pixel, about 3 mm here, off its point).
 constexpr double kSigma = 0.005;
 StairEstimate stepEstimate(double nosing_x = kNosingX, double right_y = -kHalfWidth,
-                           double height = kRise) {
+                           double height = kRise, double back_x = kBackX) {
   StairEstimate estimate;
   estimate.detected = true;
   estimate.step_count = 1;
   StairStepEstimate step;
   step.nosing_start = Eigen::Vector3d(nosing_x, right_y, height);
   step.nosing_end = Eigen::Vector3d(nosing_x, kHalfWidth, height);
-  step.run = kBackX - nosing_x;
+  step.run = back_x - nosing_x;
   step.nosing_stddev = step.back_stddev = step.start_side_stddev = step.end_side_stddev = kSigma;
   step.has_tread = true;
   step.tread_plane.normal = Eigen::Vector3d::UnitZ();
@@ -133,6 +137,7 @@ Checked check(const StairEstimate& estimate, const cv::Mat& depth, const Camera&
 double frontX(const Foothold& f) { return f.region[0].x(); }
 double rightY(const Foothold& f) { return f.region[0].y(); }
 double leftY(const Foothold& f) { return f.region[3].y(); }
+double backX(const Foothold& f) { return f.region[1].x(); }
 
 void expectSameRegion(const Foothold& a, const Foothold& b) {
   EXPECT_EQ(a.status, b.status);
@@ -205,6 +210,55 @@ TEST(FootholdDepthCheck, TrimsASideSpillIntoAWall) {
     EXPECT_GE(leftY(r.after), safe_left - kMaxLag);
     EXPECT_NEAR(rightY(r.after), rightY(r.before), 1e-9);
   }
+}
+
+// A side spilled 0.45 m, onto a ledge at the tread's height beyond a gap: the lines near the
+// region's side lie on the plane (the ledge), but the support from the region's middle ends at
+// the flight's side, and the side moves in to there.
+TEST(FootholdDepthCheck, TrimsASideSpilledOverAGapOntoALedge) {
+  const Camera c = camera();
+  Scene scene;
+  scene.ledge = true;
+  const Checked r = check(stepEstimate(kNosingX, -kHalfWidth - 0.45), render(scene, c), c);
+  // The region's right side on the ledge, 6 cm inside the spilled side.
+  EXPECT_NEAR(rightY(r.before), -kHalfWidth - 0.45 + 0.06, 1e-9);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_right = -kHalfWidth + kDefaults.side_margin;
+  EXPECT_GE(rightY(r.after), safe_right);
+  EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
+  EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
+}
+
+// The run 6 cm too long: the region's back lies 2 cm up the next riser. The camera faces the
+// riser, whose nearer depth ends the support: the back moves in to the margin before it.
+TEST(FootholdDepthCheck, TrimsARegionThatOverrunsTheNextRiser) {
+  const Camera c = camera();
+  const Checked r =
+      check(stepEstimate(kNosingX, -kHalfWidth, kRise, kBackX + 0.06), render(Scene(), c), c);
+  EXPECT_NEAR(backX(r.before), kBackX + 0.02, 1e-9);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_back = kBackX - kDefaults.back_margin;
+  EXPECT_LE(backX(r.after), safe_back);
+  EXPECT_GE(backX(r.after), safe_back - kMaxLag);
+  EXPECT_NEAR(frontX(r.after), frontX(r.before), 1e-9);
+  EXPECT_NEAR(rightY(r.after), rightY(r.before), 1e-9);
+  EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
+}
+
+// Seen from beyond the next riser (the camera up the flight, looking back down), the riser's
+// face turns away and the tread's back lies behind the step above: the back is not checked.
+TEST(FootholdDepthCheck, ABackEdgeSeenFromUpTheFlightIsLeftAlone) {
+  Camera c = camera();
+  // 1 m above tread 2 at x = 2.4, looking back (-x) 30 degrees down.
+  const double pitch = 30.0 * M_PI / 180.0;
+  const Eigen::Vector3d forward(-std::cos(pitch), 0.0, -std::sin(pitch));
+  const Eigen::Vector3d right(0.0, 1.0, 0.0);
+  c.frame_from_camera.linear() << right, forward.cross(right), forward;
+  c.frame_from_camera.translation() = Eigen::Vector3d(2.4, 0.0, 2.0 * kRise + 1.0);
+  const Checked r =
+      check(stepEstimate(kNosingX, -kHalfWidth, kRise, kBackX + 0.06), render(Scene(), c), c);
+  ASSERT_TRUE(r.after.has_region);
+  EXPECT_NEAR(backX(r.after), backX(r.before), 1e-9);
 }
 
 // An object in front of the nosing is no evidence against the region, but the front behind it

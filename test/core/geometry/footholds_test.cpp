@@ -107,6 +107,19 @@ TEST(Footholds, ATreadTooShallowIsFlaggedAndOneWithoutRoomIsEmpty) {
   EXPECT_EQ(footholdOf(oneStep(0.11), params).status, FootholdStatus::kOk);
 }
 
+TEST(Footholds, ARegionTooNarrowForAFootIsFlaggedTooShallow) {
+  // A nosing 0.14 m long: 0.14 - 2 * 0.05 = 0.04 m wide, under the 0.05 m a foot needs.
+  StairEstimate estimate = oneStep();
+  estimate.steps[0].nosing_end.y() = -0.36;
+  const Foothold narrow = footholdOf(estimate);
+  EXPECT_EQ(narrow.status, FootholdStatus::kTooShallow);
+  EXPECT_FALSE(narrow.usable());
+  expectRegion(narrow, 0.04, 0.25, -0.45, -0.41);
+  // 0.16 m long leaves 0.06 m: usable.
+  estimate.steps[0].nosing_end.y() = -0.34;
+  EXPECT_EQ(footholdOf(estimate).status, FootholdStatus::kOk);
+}
+
 TEST(Footholds, AHiddenBackEdgeEndsTheRegionAtTheVisiblePartAndFlagsIt) {
   // No next riser: the run is unknown and the tread was seen 0.15 m deep, up to the image
   // border.
