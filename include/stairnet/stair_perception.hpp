@@ -160,7 +160,7 @@ class StairPerception {
   void processFrame(const FrameInput& frame, const cv::Size& image_size, const FramePose& pose);
   void computeLineEndpoints(const FramePose& pose);
   void estimateStair(const FrameInput& frame, const cv::Size& image_size, const FramePose& pose);
-  void track(const FramePose& pose);
+  void track(const FrameInput& frame, const FramePose& pose);
 
   StairPerceptionParams params_;
   std::unique_ptr<Pipeline> pipeline_;

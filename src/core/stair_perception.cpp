@@ -158,7 +158,7 @@ void StairPerception::processFrame(const FrameInput& frame, const cv::Size& imag
   r.detected = r.detected || r.stair.detected;
   if (r.stair.detected)
     r.confidence = std::max(r.confidence, static_cast<float>(r.stair.confidence));
-  track(pose);
+  track(frame, pose);
 }
 
 void StairPerception::computeLineEndpoints(const FramePose& pose) {
@@ -200,7 +200,7 @@ void StairPerception::estimateStair(const FrameInput& frame, const cv::Size& ima
   r.timings.stair_model_ms = watch.lap();
 
   computeFootholds(r.stair, params_.footholds, r.footholds);
-  // Each region checked against the measured depth (the tracked stair's have no one image).
+  // Each region checked against the measured depth.
   FootholdDepthView foothold_view;
   foothold_view.depth = &frame.depth;
   foothold_view.intrinsics = frame.depth_intrinsics;
@@ -216,7 +216,7 @@ void StairPerception::estimateStair(const FrameInput& frame, const cv::Size& ima
   }
 }
 
-void StairPerception::track(const FramePose& pose) {
+void StairPerception::track(const FrameInput& frame, const FramePose& pose) {
   FrameResult& r = result_;
   if (last_time_ && pose.time < *last_time_) {
     // A looped or restarted recording: the tracks belong to a time that has not happened yet
@@ -235,8 +235,16 @@ void StairPerception::track(const FramePose& pose) {
   const Eigen::Vector3d robot = fixed_from_target.translation();
   r.track_id = tracker_.update(transformEstimate(r.stair, fixed_from_target), pose.time, robot);
   r.has_tracked_stair = tracker_.tracked(r.tracked_stair, robot);
-  if (r.has_tracked_stair)
+  if (r.has_tracked_stair) {
     computeFootholds(r.tracked_stair, params_.footholds, r.tracked_footholds);
+    // Checked against this frame's depth where it sees them (the fixed frame's camera pose).
+    FootholdDepthView view;
+    view.depth = &frame.depth;
+    view.intrinsics = frame.depth_intrinsics;
+    view.frame_from_camera = fixed_from_target * pose.target_from_camera;
+    checkTrackedFootholdsAgainstDepth(r.tracked_stair, params_.footholds, view,
+                                      r.tracked_footholds);
+  }
   r.tracking = TrackingState::kTracked;
   r.timings.tracking_ms = watch.lap();
 }

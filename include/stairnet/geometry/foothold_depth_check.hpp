@@ -37,4 +37,13 @@ struct FootholdDepthView {
 void checkFootholdsAgainstDepth(const StairEstimate& estimate, const FootholdParams& params,
                                 const FootholdDepthView& view, std::vector<Foothold>& footholds);
 
+// The same check for the footholds of a tracked stair (the tracker's, in the fixed frame: the
+// view's frame_from_camera maps into it) against the current frame's depth. A region wholly out
+// of this frame's view keeps what the tracker knows (steps behind or under the robot); one in
+// view is trimmed and flagged as above, a side whose ring leaves the image counting as at the
+// border.
+void checkTrackedFootholdsAgainstDepth(const StairEstimate& tracked, const FootholdParams& params,
+                                       const FootholdDepthView& view,
+                                       std::vector<Foothold>& footholds);
+
 }  // namespace stairnet

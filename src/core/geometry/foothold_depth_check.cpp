@@ -11,6 +11,7 @@ namespace {
 
 using foothold_scan::EdgeScan;
 using foothold_scan::edgeTrim;
+using foothold_scan::kScanSlack;
 using foothold_scan::kScanStart;
 using foothold_scan::LineState;
 using foothold_scan::LineVerdict;
@@ -27,6 +28,8 @@ constexpr double kBandStep = 0.01;
 constexpr double kInteriorSpacing = 0.02;
 // The plane's offset in the depth needs this many of the region's points on it.
 constexpr std::size_t kMinPlanePoints = 10;
+// A tracked region is in view when one of its points this far apart projects into the image.
+constexpr double kViewProbeSpacing = 0.05;
 // A camera less than kMinViewHeight above the plane sees no tread at all (the tread above it
 // shows its riser).
 constexpr double kMinViewHeight = 0.03;
@@ -64,8 +67,19 @@ void rebuildRegion(Foothold& foothold, double front, double back, double right, 
     foothold.status = FootholdStatus::kTooShallow;
 }
 
+// A region of the tracked stair is checked only where this frame sees it, and a side whose ring
+// leaves the image counts as at the border (the tracker knows no border).
+bool inView(const TreadPlaneSampler& sampler, const Foothold& foothold) {
+  for (double u = 0.0; u <= foothold.depth; u += kViewProbeSpacing) {
+    for (double v = 0.0; v <= foothold.width; v += kViewProbeSpacing) {
+      if (sampler.inImage(u, v)) return true;
+    }
+  }
+  return false;
+}
+
 void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
-                   const FootholdParams& params, const FootholdDepthView& view,
+                   const FootholdParams& params, const FootholdDepthView& view, bool tracked,
                    Foothold& foothold) {
   Plane plane;
   if (step.has_tread) {
@@ -74,12 +88,19 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     plane.normal = estimate.up();
     plane.offset = -plane.normal.dot(foothold.region[0]);
   }
+  TreadPlaneSampler sampler(*view.depth, view.intrinsics, view.frame_from_camera, plane, foothold);
+  bool start_at_border = step.start_side_at_border, end_at_border = step.end_side_at_border;
+  if (tracked) {
+    if (!inView(sampler, foothold)) return;
+    const double ring = params.side_margin + kScanSlack, middle = 0.5 * foothold.depth;
+    start_at_border = !sampler.inImage(middle, -ring);
+    end_at_border = !sampler.inImage(middle, foothold.width + ring);
+  }
   const double normal_up = plane.normal.dot(estimate.up()) >= 0.0 ? 1.0 : -1.0;
   if (normal_up * plane.signedDistance(view.frame_from_camera.translation()) < kMinViewHeight) {
     markNotSeen(foothold);
     return;
   }
-  TreadPlaneSampler sampler(*view.depth, view.intrinsics, view.frame_from_camera, plane, foothold);
 
   // The region's own pixels: their offset from the plane (the fit's bias), and whether most of
   // them see past it (the region is not over this tread at all).
@@ -152,8 +173,8 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
       sides_checked = sides_checked && (scan.verified || at_border);
       return scan.trim < 0.0 ? width : scan.trim;
     };
-    right = side_trim(true, step.start_side_at_border);
-    left = side_trim(false, step.end_side_at_border);
+    right = side_trim(true, start_at_border);
+    left = side_trim(false, end_at_border);
   }
   // Then the front, between the sides as moved in, in stretches along the nosing; the trim is
   // the worst stretch's. A stretch out of view tells nothing, nor does one wholly off the tread;
@@ -202,6 +223,16 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     markNotSeen(foothold);
 }
 
+void checkEach(const StairEstimate& estimate, const FootholdParams& params,
+               const FootholdDepthView& view, bool tracked, std::vector<Foothold>& footholds) {
+  if (!view.usable()) return;
+  const std::size_t count = std::min(footholds.size(), estimate.steps.size());
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!footholds[i].has_region) continue;
+    checkFoothold(estimate, estimate.steps[i], params, view, tracked, footholds[i]);
+  }
+}
+
 }  // namespace
 
 bool FootholdDepthView::usable() const {
@@ -211,12 +242,13 @@ bool FootholdDepthView::usable() const {
 
 void checkFootholdsAgainstDepth(const StairEstimate& estimate, const FootholdParams& params,
                                 const FootholdDepthView& view, std::vector<Foothold>& footholds) {
-  if (!view.usable()) return;
-  const std::size_t count = std::min(footholds.size(), estimate.steps.size());
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!footholds[i].has_region) continue;
-    checkFoothold(estimate, estimate.steps[i], params, view, footholds[i]);
-  }
+  checkEach(estimate, params, view, false, footholds);
+}
+
+void checkTrackedFootholdsAgainstDepth(const StairEstimate& tracked, const FootholdParams& params,
+                                       const FootholdDepthView& view,
+                                       std::vector<Foothold>& footholds) {
+  checkEach(tracked, params, view, true, footholds);
 }
 
 }  // namespace stairnet

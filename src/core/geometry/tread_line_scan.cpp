@@ -54,6 +54,12 @@ bool TreadPlaneSampler::pixelOf(const Eigen::Vector3d& point, Eigen::Vector2d& p
   return true;
 }
 
+bool TreadPlaneSampler::inImage(double u, double v) const {
+  Eigen::Vector2d pixel;
+  return pixelOf(point(u, v), pixel) && pixel.x() >= -0.5 && pixel.y() >= -0.5 &&
+         pixel.x() < intrinsics_.width - 0.5 && pixel.y() < intrinsics_.height - 0.5;
+}
+
 bool TreadPlaneSampler::residual(double u, double v, double& residual, double& tolerance) const {
   Eigen::Vector2d pixel;
   if (!pixelOf(point(u, v), pixel)) return false;

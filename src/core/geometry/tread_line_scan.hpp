@@ -69,6 +69,9 @@ class TreadPlaneSampler {
   // The verdict on `count` points from (u, v) in steps of (du, dv), residuals less `offset`.
   LineVerdict line(double u, double v, double du, double dv, int count, double offset);
 
+  // Whether the point (u, v) on the plane lies in front of the camera and inside the image.
+  bool inImage(double u, double v) const;
+
   // The point (u, v) on the plane, in the region's frame.
   Eigen::Vector3d point(double u, double v) const;
 

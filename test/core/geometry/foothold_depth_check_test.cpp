@@ -119,7 +119,8 @@ struct Checked {
   Foothold before, after;
 };
 
-Checked check(const StairEstimate& estimate, const cv::Mat& depth, const Camera& c) {
+Checked check(const StairEstimate& estimate, const cv::Mat& depth, const Camera& c,
+              bool tracked = false) {
   std::vector<Foothold> footholds;
   computeFootholds(estimate, FootholdParams(), footholds);
   Checked result;
@@ -128,7 +129,11 @@ Checked check(const StairEstimate& estimate, const cv::Mat& depth, const Camera&
   view.depth = &depth;
   view.intrinsics = c.intrinsics;
   view.frame_from_camera = c.frame_from_camera;
-  checkFootholdsAgainstDepth(estimate, FootholdParams(), view, footholds);
+  if (tracked) {
+    checkTrackedFootholdsAgainstDepth(estimate, FootholdParams(), view, footholds);
+  } else {
+    checkFootholdsAgainstDepth(estimate, FootholdParams(), view, footholds);
+  }
   result.after = footholds.at(0);
   return result;
 }
@@ -351,6 +356,49 @@ TEST(FootholdDepthCheck, AnOverrunTooLargeForTheTreadLeavesItTooShallow) {
   checkFootholdsAgainstDepth(estimate, params, view, footholds);
   EXPECT_EQ(footholds[0].status, FootholdStatus::kTooShallow);
   EXPECT_GE(frontX(footholds[0]), kNosingX + params.front_margin);
+}
+
+// The tracked stair's regions: one in view is checked like the frame's.
+TEST(FootholdDepthCheck, ATrackedRegionInViewIsTrimmedLikeTheFramesOwn) {
+  const Camera c = camera();
+  const cv::Mat depth = render(Scene(), c);
+  const StairEstimate estimate = stepEstimate(kNosingX - 0.06);
+  const Checked frame = check(estimate, depth, c);
+  const Checked tracked = check(estimate, depth, c, true);
+  ASSERT_TRUE(frame.after.usable());
+  EXPECT_GT(frontX(frame.after), frontX(frame.before));
+  expectSameRegion(frame.after, tracked.after);
+}
+
+// One out of this frame's view (a step behind the robot) keeps what the tracker knows; the
+// frame's own check would withhold it as not seen.
+TEST(FootholdDepthCheck, ATrackedRegionOutOfViewKeepsItsRegionAndStatus) {
+  Camera c = camera();
+  // Looking the other way (-x), 30 degrees down: the stair is behind the camera.
+  const double pitch = 30.0 * M_PI / 180.0;
+  const Eigen::Vector3d forward(-std::cos(pitch), 0.0, -std::sin(pitch));
+  const Eigen::Vector3d right(0.0, 1.0, 0.0);
+  c.frame_from_camera.linear() << right, forward.cross(right), forward;
+  const cv::Mat depth = render(Scene(), c);
+  const Checked tracked = check(stepEstimate(kNosingX - 0.06), depth, c, true);
+  ASSERT_TRUE(tracked.before.usable());
+  expectSameRegion(tracked.before, tracked.after);
+  EXPECT_EQ(check(stepEstimate(kNosingX - 0.06), depth, c).after.status, FootholdStatus::kNotSeen);
+}
+
+// The tracker marks no side as cut by the image border: a tracked region whose side's ring
+// leaves the image counts that side as at the border (the frame's check, told the side is
+// measured, finds it unseen).
+TEST(FootholdDepthCheck, ATrackedSideOutOfTheImageCountsAsAtTheBorder) {
+  Camera c = camera();
+  // 0.55 m to the left: the flight's right side (y = -0.5) is out of the image at the tread.
+  c.frame_from_camera.translation().y() = 0.55;
+  const cv::Mat depth = render(Scene(), c);
+  const Checked frame = check(stepEstimate(), depth, c);
+  const Checked tracked = check(stepEstimate(), depth, c, true);
+  EXPECT_EQ(frame.after.status, FootholdStatus::kNotSeen);
+  ASSERT_TRUE(tracked.after.usable());
+  EXPECT_NEAR(leftY(tracked.after), leftY(tracked.before), 1e-9);
 }
 
 TEST(FootholdDepthCheck, WithoutUsableDepthNothingChanges) {
