@@ -167,7 +167,8 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
       const EdgeScan scan = edgeTrim(
           [&](double inside) {
             const double v = right_side ? inside : width - inside;
-            return sampler.line(band_start, v, side_spacing, 0.0, side_points, offset);
+            return sampler.line(band_start, v, side_spacing, 0.0, side_points, offset,
+                                right_side ? 1.0 : -1.0);
           },
           side_start, width, params.side_margin, true);
       sides_checked = sides_checked && (scan.verified || at_border);
@@ -210,7 +211,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     const double v0 = right + s * front_segment;
     const EdgeScan scan = edgeTrim(
         [&](double inside) {
-          return sampler.line(depth - inside, v0, 0.0, front_spacing, front_points, offset);
+          return sampler.line(depth - inside, v0, 0.0, front_spacing, front_points, offset, -1.0);
         },
         std::min(kScanStart, 0.5 * depth), depth, params.back_margin, true);
     if (scan.verified && scan.trim > 0.0) back = std::max(back, scan.trim);

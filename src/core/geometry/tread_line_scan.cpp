@@ -39,7 +39,8 @@ TreadPlaneSampler::TreadPlaneSampler(const cv::Mat& depth, const PinholeIntrinsi
       plane_in_camera_(tread_plane.transformed(camera_from_frame_)),
       origin_(foothold.region[0]),
       climb_((foothold.region[1] - foothold.region[0]) / foothold.depth),
-      lateral_((foothold.region[3] - foothold.region[0]) / foothold.width) {}
+      lateral_((foothold.region[3] - foothold.region[0]) / foothold.width),
+      frame_from_camera_(frame_from_camera) {}
 
 Eigen::Vector3d TreadPlaneSampler::point(double u, double v) const {
   Eigen::Vector3d point = origin_ + u * climb_ + v * lateral_;
@@ -60,7 +61,8 @@ bool TreadPlaneSampler::inImage(double u, double v) const {
          pixel.x() < intrinsics_.width - 0.5 && pixel.y() < intrinsics_.height - 0.5;
 }
 
-bool TreadPlaneSampler::residual(double u, double v, double& residual, double& tolerance) const {
+bool TreadPlaneSampler::residual(double u, double v, double& residual, double& tolerance,
+                                 Eigen::Vector2d* seen) const {
   Eigen::Vector2d pixel;
   if (!pixelOf(point(u, v), pixel)) return false;
   const int col = static_cast<int>(std::lround(pixel.x()));
@@ -75,17 +77,26 @@ bool TreadPlaneSampler::residual(double u, double v, double& residual, double& t
   if (!(plane_z > 0.0)) return false;
   residual = measured - plane_z;
   tolerance = planeTolerance(plane_z * plane_z) + kPlaneHeightError / incidence;
+  if (seen) {
+    const Eigen::Vector3d on_plane = frame_from_camera_ * Eigen::Vector3d(plane_z * ray);
+    *seen = Eigen::Vector2d(climb_.dot(on_plane - origin_), lateral_.dot(on_plane - origin_));
+  }
   return true;
 }
 
 LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, int count,
-                                    double offset) {
+                                    double offset, double inward_sign) {
   residuals_.clear();
+  shifts_.clear();
+  const bool along_u = std::abs(du) > std::abs(dv);
   double tolerance_sum = 0.0;
   for (int i = 0; i < count; ++i) {
     double r, tolerance;
-    if (!residual(u + i * du, v + i * dv, r, tolerance)) continue;
+    Eigen::Vector2d seen;
+    const double point_u = u + i * du, point_v = v + i * dv;
+    if (!residual(point_u, point_v, r, tolerance, &seen)) continue;
     residuals_.push_back(r - offset);
+    shifts_.push_back(inward_sign * (along_u ? seen.y() - point_v : seen.x() - point_u));
     tolerance_sum += tolerance;
   }
   LineVerdict verdict;
@@ -94,12 +105,12 @@ LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, in
   verdict.threshold = kThresholdScale * tolerance_sum / valid / std::sqrt(valid) + kThresholdFloor;
   const double middle = upperMedian(residuals_);
   verdict.residual = middle;
+  verdict.inward_shift = upperMedian(shifts_);
   verdict.state = middle > verdict.threshold    ? LineState::kFarther
                   : middle < -verdict.threshold ? LineState::kNearer
                                                 : LineState::kOnPlane;
   // Across the line: along v for a line along u (a side's), along u for one along v.
   const double mid_u = u + 0.5 * (count - 1) * du, mid_v = v + 0.5 * (count - 1) * dv;
-  const bool along_u = std::abs(du) > std::abs(dv);
   Eigen::Vector2d a, b;
   if (pixelOf(point(mid_u, mid_v), a) &&
       pixelOf(point(mid_u + (along_u ? 0.0 : kFootprintProbe),

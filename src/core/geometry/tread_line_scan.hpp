@@ -26,8 +26,10 @@ constexpr double kLineStep = 0.005;
 // onto a sloped surface that crosses the tread's plane near the region's edge) is found there.
 constexpr double kInnerStep = 0.02;
 // Past a nosing or a side the residual grows at least 0.8 m per metre (the ray meets the riser
-// or the ground behind the edge), so a line found off by its threshold may lie up to
-// kLagPerResidual * threshold past the edge; the ring reaches kScanSlack beyond the margin, so
+// or the ground behind the edge), so a line found off by its threshold may lie up to the
+// threshold over that growth past the edge. Behind a nosing or in front of a riser the growth
+// is the line's own (LineVerdict::growth), taken as at most 1 (a smaller lag would leave noise
+// that delays the line's turn uncovered). The ring reaches kScanSlack beyond the margin, so
 // that even at 3 m (a lag of about 4 cm) a tread that goes on past the margin shows it.
 constexpr double kMinGrowth = 0.8;
 constexpr double kMaxGrowth = 1.0;
@@ -51,6 +53,10 @@ struct LineVerdict {
   // How fast the residual grows past an edge across the line (metres of depth per metre): the
   // ray past the edge meets the riser or wall through it, z / (distance to it across the line).
   double growth = 0.0;
+  // How far inside the line's position (towards the region's middle, by line()'s inward_sign)
+  // its pixels see the plane, the median: a pixel's ray meets the plane up to half a pixel off
+  // the point it was read for, by as much as 1.5 cm at 3 m along the climb.
+  double inward_shift = 0.0;
 };
 
 // Samples a region's tread plane in the depth image, in region coordinates: u along the climb
@@ -64,10 +70,15 @@ class TreadPlaneSampler {
   // Measured minus plane depth (metres, camera z) of the pixel that sees the plane at (u, v),
   // and the depth tolerance there: the sensor's (planeTolerance) plus the plane's own error
   // along that ray; false where unknown (behind the camera, outside the image, no depth).
-  bool residual(double u, double v, double& residual, double& tolerance) const;
+  // seen: where the pixel's ray meets the plane, in region coordinates (u, v).
+  bool residual(double u, double v, double& residual, double& tolerance,
+                Eigen::Vector2d* seen = nullptr) const;
 
   // The verdict on `count` points from (u, v) in steps of (du, dv), residuals less `offset`.
-  LineVerdict line(double u, double v, double du, double dv, int count, double offset);
+  // inward_sign: +1 where the region's middle lies at larger u (a line along v) or v (along u)
+  // than the line, -1 where at smaller.
+  LineVerdict line(double u, double v, double du, double dv, int count, double offset,
+                   double inward_sign = 1.0);
 
   // Whether the point (u, v) on the plane lies in front of the camera and inside the image.
   bool inImage(double u, double v) const;
@@ -84,7 +95,8 @@ class TreadPlaneSampler {
   Eigen::Vector3d camera_;
   Plane plane_, plane_in_camera_;
   Eigen::Vector3d origin_, climb_, lateral_;
-  std::vector<double> residuals_;
+  Eigen::Isometry3d frame_from_camera_;
+  std::vector<double> residuals_, shifts_;
 };
 
 // What one scan found: how far to move the edge in (0: the support reaches past the margin, or
@@ -135,11 +147,13 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
   }
   // The edge lies between the line judged off and the one before it. Where the residual grows
   // with the distance past the edge (a riser behind a nosing), the first line off lies up to
-  // the threshold's lag past it; a residual far above the threshold is a jump (a lower tread,
-  // the ground beside the flight, a wall), which the lines cannot lag, but a line's median
-  // turns only once half its pixels are past the edge: half a pixel.
+  // the threshold's lag past where its pixels see the plane; a residual far above the threshold
+  // is a jump (a lower tread, the ground beside the flight, a wall), which the lines cannot lag,
+  // but a line's median turns only once half its pixels are past the edge, which may be tilted
+  // against the line: a pixel.
   const auto gradual_lag = [](const LineVerdict& line) {
-    return kLineStep + line.threshold / std::clamp(line.growth, kMinGrowth, kMaxGrowth);
+    return kLineStep + line.inward_shift +
+           line.threshold / std::clamp(line.growth, kMinGrowth, kMaxGrowth);
   };
   const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
     const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
