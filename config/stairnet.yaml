@@ -72,4 +72,4 @@ foothold_front_margin: 0.04 # m a foot stays behind the nosing (+ k sigma of the
 foothold_back_margin: 0.03  # m it stays in front of the next riser (+ k sigma of that riser)
 foothold_side_margin: 0.05  # m it stays inside the tread's sides (+ k sigma of each side)
 foothold_sigma_k: 2.0       # k: each margin grows by k times its edge's one-sigma uncertainty
-min_foothold_depth: 0.05    # m; shallower footholds are flagged FOOTHOLD_TOO_SHALLOW
+min_foothold_depth: 0.05    # m; shallower or narrower footholds: FOOTHOLD_TOO_SHALLOW

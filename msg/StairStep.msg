@@ -47,7 +47,7 @@ float32 foothold_width
 # FOOTHOLD_OK: the foothold is usable; any other value flags it, with the reason.
 uint8 FOOTHOLD_OK=0
 uint8 FOOTHOLD_EMPTY=1             # the margins leave nothing of the tread
-uint8 FOOTHOLD_TOO_SHALLOW=2       # shallower than ~min_foothold_depth
+uint8 FOOTHOLD_TOO_SHALLOW=2       # shallower or narrower than ~min_foothold_depth
 uint8 FOOTHOLD_BACK_EDGE_HIDDEN=3  # next riser not seen: the foothold ends where the view does
 uint8 FOOTHOLD_NO_TREAD=4          # the tread's extent is unknown
 uint8 FOOTHOLD_UNCERTAIN=5         # an edge is known only to worse than 3 cm (one sigma)

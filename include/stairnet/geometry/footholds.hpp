@@ -17,7 +17,8 @@ struct FootholdParams {
   double back_margin = 0.03;   // from the next riser (the toe hitting it)
   double side_margin = 0.05;   // from the tread's sides (open side or wall)
   double sigma_k = 2.0;
-  // Regions shallower than this (along the climbing direction) are flagged too shallow.
+  // Regions shallower (along the climbing direction) or narrower than this are flagged too
+  // shallow.
   double min_depth = 0.05;
 };
 
@@ -34,7 +35,7 @@ constexpr double kMaxEdgeStddev = 0.03;
 enum class FootholdStatus : std::uint8_t {
   kOk = 0,
   kEmpty = 1,           // the margins leave nothing of the tread
-  kTooShallow = 2,      // shallower than min_depth
+  kTooShallow = 2,      // shallower or narrower than min_depth
   kBackEdgeHidden = 3,  // the next riser was not seen: the region ends where the view does
   kNoTread = 4,         // the tread's extent is unknown (no run, tread not seen)
   kUncertain = 5,       // an edge is known worse than kMaxEdgeStddev: no usable region
