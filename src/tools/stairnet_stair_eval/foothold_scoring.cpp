@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 namespace stairnet {
 namespace eval {
@@ -43,7 +42,7 @@ void FootholdScorer::add(const synth::SyntheticFrame& frame, const PinholeIntrin
   view.depth = &frame.depth_mm;
   view.intrinsics = intrinsics;
   view.frame_from_camera = frame.world_from_camera;
-  if (!std::getenv("FH_NOCHECK")) checkFootholdsAgainstDepth(estimate, params_, view, footholds_);
+  checkFootholdsAgainstDepth(estimate, params_, view, footholds_);
   edgeUncertainties(estimate, sigmas_);
   const synth::StairShape& shape = frame.geometry.shape;
   const Eigen::Isometry3d stair_from_world = frame.geometry.world_from_stair.inverse();
