@@ -48,26 +48,19 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
   max_gap = std::max(max_gap, 0);
   cell_.resize(static_cast<std::size_t>(n));
   bool raster = true;
-  // A power-of-two stride (the usual one) divides by a shift: two integer divisions per point
-  // cost more than the rest of this loop. Rounded towards zero like `/` for negative values too.
-  int stride_shift = 0;
-  while (stride_shift < 30 && (1 << (stride_shift + 1)) <= stride) ++stride_shift;
-  const bool shift_divides = (1 << stride_shift) == stride;
-  const int round_up = stride - 1;
-  const auto divide = [&](int value) {
-    if (stride == 1) return value;
-    return shift_divides ? (value + ((value >> 31) & round_up)) >> stride_shift : value / stride;
+  // A power-of-two stride divides by a shift, rounding towards zero like `/` (idivs cost more).
+  int shift = 0;
+  while (shift < 30 && (2 << shift) <= stride) ++shift;
+  const bool by_shift = (1 << shift) == stride;
+  const auto divide = [&](int v) {
+    return stride == 1 ? v : by_shift ? (v + ((v >> 31) & (stride - 1))) >> shift : v / stride;
   };
   int previous = std::numeric_limits<int>::min();  // the last cell, kept out of memory
   for (int i = 0; i < n; ++i) {
     const cv::Point& pixel = points.pixels[static_cast<std::size_t>(i)];
-    const int row = divide(pixel.y);
-    const int col = divide(pixel.x);
-    // Columns and rows are below 2^15 for any depth image.
-    const int cell = (row << 15) | col;
-    cell_[static_cast<std::size_t>(i)] = cell;
+    const int cell = (divide(pixel.y) << 15) | divide(pixel.x);  // rows, columns < 2^15
     raster = raster && cell >= previous;
-    previous = cell;
+    previous = cell_[static_cast<std::size_t>(i)] = cell;
   }
   sorted_.resize(static_cast<std::size_t>(n));
   std::iota(sorted_.begin(), sorted_.end(), 0);
