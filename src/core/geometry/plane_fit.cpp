@@ -165,6 +165,24 @@ bool NormalPrior::accepts(const Eigen::Vector3d& normal) const {
 
 RobustPlaneFitter::RobustPlaneFitter(PlaneFitParams params) : params_(params), rng_(params.seed) {}
 
+std::size_t RobustPlaneFitter::sampleResiduals(const Eigen::Vector3f& normal, float offset,
+                                               float below) {
+  const float nx = normal.x(), ny = normal.y(), nz = normal.z();
+  const float* x = sample_x_.data();
+  const float* y = sample_y_.data();
+  const float* z = sample_z_.data();
+  float* residuals = residuals_.data();
+  const std::size_t n = residuals_.size();
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Eigen's order for a 3-vector's dot product: x + (y + z).
+    const float residual = std::abs(nx * x[i] + (ny * y[i] + nz * z[i]) + offset);
+    residuals[i] = residual;
+    count += residual < below ? 1 : 0;
+  }
+  return count;
+}
+
 PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points,
                                       const int* index_data, std::size_t count,
                                       const NormalPrior& prior,
@@ -188,6 +206,17 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     sample_.push_back(indices[static_cast<std::size_t>((static_cast<long>(i) * n) / sample_size)]);
   }
   residuals_.resize(sample_.size());
+  // The sample's coordinates side by side, so that each hypothesis' residuals are one
+  // contiguous loop the compiler vectorizes.
+  sample_x_.resize(sample_.size());
+  sample_y_.resize(sample_.size());
+  sample_z_.resize(sample_.size());
+  for (std::size_t i = 0; i < sample_.size(); ++i) {
+    const Eigen::Vector3f& p = points[sample_[i]];
+    sample_x_[i] = p.x();
+    sample_y_[i] = p.y();
+    sample_z_[i] = p.z();
+  }
   const auto median_index = static_cast<std::ptrdiff_t>(sample_.size() / 2);
 
   rng_.seed(params_.seed);
@@ -246,11 +275,7 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     const auto offset_f = static_cast<float>(candidate.offset);
     // The median is below the best one only if more than median_index residuals are: count
     // first (cheap), select only for a hypothesis that wins. Same result, far fewer selects.
-    std::size_t below_best = 0;
-    for (std::size_t i = 0; i < sample_.size(); ++i) {
-      residuals_[i] = std::abs(normal_f.dot(points[sample_[i]]) + offset_f);
-      below_best += residuals_[i] < best_median ? 1 : 0;
-    }
+    const std::size_t below_best = sampleResiduals(normal_f, offset_f, best_median);
     if (have_best && static_cast<std::ptrdiff_t>(below_best) <= median_index) continue;
     std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
     const float median = residuals_[median_index];
@@ -278,9 +303,7 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
   const auto select_inliers = [&](const Plane& plane) {
     const Eigen::Vector3f normal_f = plane.normal.cast<float>();
     const auto offset_f = static_cast<float>(plane.offset);
-    for (std::size_t i = 0; i < sample_.size(); ++i) {
-      residuals_[i] = std::abs(normal_f.dot(points[sample_[i]]) + offset_f);
-    }
+    sampleResiduals(normal_f, offset_f, 0.0f);
     std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
     threshold = static_cast<float>(std::clamp(
         params_.inlier_sigmas * kMadToSigma * static_cast<double>(residuals_[median_index]),

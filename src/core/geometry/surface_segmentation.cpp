@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <utility>
 
@@ -47,15 +48,19 @@ void SurfaceSegmenter::labelComponents(const SurfacePoints& points, cv::Size /*i
   max_gap = std::max(max_gap, 0);
   cell_.resize(static_cast<std::size_t>(n));
   bool raster = true;
+  // A power-of-two stride divides by a shift, rounding towards zero like `/` (idivs cost more).
+  int shift = 0;
+  while (shift < 30 && (2 << shift) <= stride) ++shift;
+  const bool by_shift = (1 << shift) == stride;
+  const auto divide = [&](int v) {
+    return stride == 1 ? v : by_shift ? (v + ((v >> 31) & (stride - 1))) >> shift : v / stride;
+  };
+  int previous = std::numeric_limits<int>::min();  // the last cell, kept out of memory
   for (int i = 0; i < n; ++i) {
     const cv::Point& pixel = points.pixels[static_cast<std::size_t>(i)];
-    const int row = stride == 1 ? pixel.y : pixel.y / stride;
-    const int col = stride == 1 ? pixel.x : pixel.x / stride;
-    // Columns and rows are below 2^15 for any depth image.
-    cell_[static_cast<std::size_t>(i)] = (row << 15) | col;
-    if (i > 0 && cell_[static_cast<std::size_t>(i)] < cell_[static_cast<std::size_t>(i) - 1]) {
-      raster = false;
-    }
+    const int cell = (divide(pixel.y) << 15) | divide(pixel.x);  // rows, columns < 2^15
+    raster = raster && cell >= previous;
+    previous = cell_[static_cast<std::size_t>(i)] = cell;
   }
   sorted_.resize(static_cast<std::size_t>(n));
   std::iota(sorted_.begin(), sorted_.end(), 0);
