@@ -104,6 +104,11 @@ struct StairObservation {
   // With it, a tread seen without its riser is a step only where its surface ends at its front
   // edge: the floor a mask labels tread goes on past the mask's edge.
   const cv::Mat* depth = nullptr;
+  // False where the clouds' labels cannot show a riser: the caller withheld the riser class, or
+  // its classifier found none (StairModelFusion's depth-only passes). Otherwise an ascending
+  // flight without a riser is refused (Implausibility::kNoRiserInAscent): seen from below a
+  // flight shows its risers.
+  bool risers_labelled = true;
 };
 
 // A measured surface in the stair frame (x climbing, y left, z up; target-frame origin).

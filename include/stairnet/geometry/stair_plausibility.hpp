@@ -19,23 +19,33 @@ enum class Implausibility {
   kRiserTooTall,
   // Ascending, a step seen by its tread alone whose tread is tilted: a ramp cut into bands.
   kTiltedTread,
-  // Ascending, no step shows a riser though risers were seen in the frame: from below a flight
+  // Ascending, no step shows a riser though the labels could show one: from below a flight
   // shows its risers, and treads alone at two heights are seats, shelves or a ramp's bands.
   kNoRiserInAscent,
   // Descending (up to 3 steps), a step is a riser alone, facing the robot: a descending flight's
   // risers face away from it, so that face is something else (a door jamb, a box's side).
   kRiserFacingDownstairsView,
+  // Descending, the landing the flight starts from (its top tread) is tilted like a ramp: a
+  // ramp seen from its top, or a sloping seat.
+  kTiltedLanding,
+  // A short flight (up to 3 steps) none of whose treads is level: a ramp's bands, or vertical
+  // faces (a table's legs) the masks call tread.
+  kNoLevelTread,
 };
 
 // The largest tilt of a tread seen without its riser in an ascending flight (degrees): a free
 // fit of a level tread to the depth is level within a degree or two, a ramp is 5-15 degrees.
 constexpr double kMaxLevelTreadTiltDeg = 4.0;
+// A tread's free fit farther than this off level measures no tilt of a tread: a vertical face,
+// or a strip so thin (a mask's sliver along a nosing) that its fit turns about its long axis.
+constexpr double kMaxMeasuredTreadTiltDeg = 60.0;
 
 // What contradicts the estimate's stair (kNone: nothing, or no stair). Rises are limited by
-// params.min_rise / max_rise. risers_seen: the frame had riser surfaces (none where the caller
-// withheld them, as the depth's tread-only pass does).
+// params.min_rise / max_rise. risers_labelled: the frame's labels can show risers (false where
+// the caller withheld the riser class or its classifier found none, as in the depth's passes;
+// StairObservation::risers_labelled).
 Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
-                                  bool risers_seen = true);
+                                  bool risers_labelled = true);
 const char* implausibilityName(Implausibility implausibility);
 
 }  // namespace stairnet

@@ -165,7 +165,7 @@ void StairModelEstimator::buildModel(const StairObservation& observation, StairE
     input.depth = observation.depth;
     s.extender.extend(input, estimate);
   }
-  debug_.implausibility = findImplausibility(estimate, params_, !s.surfaces.risers.empty());
+  debug_.implausibility = findImplausibility(estimate, params_, observation.risers_labelled);
   if (debug_.implausibility != Implausibility::kNone) {
     estimate.clear();
     estimate.gravity_aligned = observation.gravity_aligned;

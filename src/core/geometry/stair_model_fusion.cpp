@@ -131,6 +131,7 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
                              ColorOrder::kBGR, depth_clouds_);
   StairObservation from_depth = observation;
   from_depth.clouds = &depth_clouds_;
+  from_depth.risers_labelled = !depth_clouds_.riser.empty();
   if (params_.surface_source == SurfaceSource::kDepth) from_depth.lines = nullptr;
   depth_estimator_.estimate(from_depth, depth_estimate_);
   if (!depthStairIsPlausible(depth_estimate_, params_) && !depth_clouds_.riser.empty()) {
@@ -140,6 +141,7 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
     // axis.
     depth_clouds_.riser.clear();
     depth_clouds_.riser_pixels.clear();
+    from_depth.risers_labelled = false;
     depth_estimator_.estimate(from_depth, depth_estimate_);
   }
   if (!depthStairIsPlausible(depth_estimate_, params_)) {

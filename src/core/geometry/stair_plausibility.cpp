@@ -19,10 +19,36 @@ bool riseWithin(double rise, const StairModelParams& params) {
          rise <= params.max_rise + kRiseSlack;
 }
 
+// A tread whose free fit is defined and level.
+bool levelTread(const StairStepEstimate& step) {
+  return step.has_tread && std::isfinite(step.tread_tilt_deg) &&
+         step.tread_tilt_deg <= kMaxLevelTreadTiltDeg;
+}
+
+// Seen from above, the landing is the nearest tread and the most steeply seen, and the free fit
+// of a landing is level within 3.5 degrees on real flights; a ramp is 5-15 degrees. (A fit
+// beyond kMaxMeasuredTreadTiltDeg is a sliver of the landing's edge: the other steps decide.)
+bool tiltedLanding(const StairEstimate& estimate) {
+  const StairStepEstimate& landing = estimate.steps.front();
+  return estimate.direction == StairDirection::kDescending && landing.has_tread &&
+         std::isfinite(landing.tread_tilt_deg) && landing.tread_tilt_deg > kMaxLevelTreadTiltDeg &&
+         landing.tread_tilt_deg < kMaxMeasuredTreadTiltDeg;
+}
+
+// Treads are level: in a short flight at least one of those whose free fit is defined is.
+bool noLevelTread(const StairEstimate& estimate) {
+  const auto measured = [](const StairStepEstimate& step) {
+    return step.has_tread && std::isfinite(step.tread_tilt_deg);
+  };
+  return estimate.steps.size() <= kMaxShortFlightSteps &&
+         std::any_of(estimate.steps.begin(), estimate.steps.end(), measured) &&
+         std::none_of(estimate.steps.begin(), estimate.steps.end(), levelTread);
+}
+
 }  // namespace
 
 Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
-                                  bool risers_seen) {
+                                  bool risers_labelled) {
   if (!estimate.detected || estimate.steps.empty()) return Implausibility::kNone;
   if (estimate.steps.size() == 1) {
     const StairStepEstimate& step = estimate.steps.front();
@@ -32,7 +58,7 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
   }
   const bool ascending = estimate.direction == StairDirection::kAscending;
   const bool descending = estimate.direction == StairDirection::kDescending;
-  if (ascending && risers_seen && estimate.steps.size() >= 2 &&
+  if (ascending && risers_labelled && estimate.steps.size() >= 2 &&
       std::none_of(estimate.steps.begin(), estimate.steps.end(),
                    [](const StairStepEstimate& step) { return step.has_riser; })) {
     return Implausibility::kNoRiserInAscent;
@@ -58,6 +84,8 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
       return Implausibility::kRiserFacingDownstairsView;
     }
   }
+  if (tiltedLanding(estimate)) return Implausibility::kTiltedLanding;
+  if (noLevelTread(estimate)) return Implausibility::kNoLevelTread;
   return Implausibility::kNone;
 }
 
@@ -73,6 +101,10 @@ const char* implausibilityName(Implausibility implausibility) {
       return "ascending without a riser";
     case Implausibility::kRiserFacingDownstairsView:
       return "riser facing a descending view";
+    case Implausibility::kTiltedLanding:
+      return "landing of a descent not level";
+    case Implausibility::kNoLevelTread:
+      return "no level tread";
     case Implausibility::kNone:
       break;
   }

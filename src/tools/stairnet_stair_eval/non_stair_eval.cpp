@@ -61,7 +61,7 @@ void printEstimate(const char* what, int index, const char* kind, std::size_t so
 }  // namespace
 
 std::string describeSteps(const StairEstimate& estimate) {
-  char buffer[256];
+  char buffer[384];
   std::snprintf(buffer, sizeof buffer, "%s %d steps dist %.2f",
                 estimate.detected ? stairDirectionName(estimate.direction) : "none",
                 estimate.step_count, estimate.distance_to_first_step);
@@ -69,10 +69,13 @@ std::string describeSteps(const StairEstimate& estimate) {
   for (const StairStepEstimate& step : estimate.steps) {
     std::snprintf(buffer, sizeof buffer,
                   " | rise %.3f run %.3f width %.2f %s%s [tread tilt %.1f deg %d pts, riser tilt "
-                  "%.1f deg %d pts height %.3f]",
+                  "%.1f deg %d pts height %.3f, seen %.2f m past the nosing%s%s%s]",
                   step.rise, step.run, step.width, step.has_tread ? "T" : "",
                   step.has_riser ? "R" : "", step.tread_tilt_deg, step.tread_point_count,
-                  step.riser_tilt_deg, step.riser_point_count, step.riser_height);
+                  step.riser_tilt_deg, step.riser_point_count, step.riser_height,
+                  step.visible_depth, step.back_at_border ? " to the border" : "",
+                  step.start_side_at_border ? ", start side at the border" : "",
+                  step.end_side_at_border ? ", end side at the border" : "");
     text += buffer;
   }
   return text;

@@ -114,6 +114,18 @@ TEST(StairModel, TheFloorTestDoesNotTakeDistantNosingsForFloor) {
   EXPECT_EQ(r.estimate.step_count, s.stair.steps);
 }
 
+// Seen from below a flight shows its risers: where the labels could show risers but show none
+// (treads alone at two heights: a seat and a shelf), the gate refuses the stair.
+TEST(StairModel, AnAscentWhoseLabelsShowNoRiserIsRefused) {
+  Scenario s = ascendingFront(1.5, 1.0);
+  s.risers_unlabelled = true;
+  s.with_depth_image = true;
+  s.risers_claimed_labelled = true;
+  EXPECT_FALSE(run(s).estimate.detected);
+  s.risers_claimed_labelled = false;
+  EXPECT_TRUE(run(s).estimate.detected);
+}
+
 // Without the depth image, the floor patch before the flight links with one rise, but its
 // "nosing" (where its mask ends) is far from a run in front of the first: real flights have
 // uniform runs.

@@ -33,8 +33,11 @@ struct Scenario {
   // the nosing up, over y within [spill_y0, spill_y1] (none when spill_y0 >= spill_y1).
   int spill_step = 0;
   double spill_depth = 0.0, spill_y0 = 0.0, spill_y1 = 0.0;
-  // Mask only: the risers labelled background (a network that misses them).
+  // Mask only: the risers labelled background, as where a caller withholds the riser class (the
+  // depth's tread-only pass); the observation says so unless risers_claimed_labelled (a network
+  // that misses every riser).
   bool risers_unlabelled = false;
+  bool risers_claimed_labelled = false;
   // Give the estimator the depth image (StairObservation::depth).
   bool with_depth_image = false;
 };
@@ -122,6 +125,7 @@ inline Result run(const Scenario& s, StairModelParams params = {}) {
   observation.intrinsics = k;
   observation.target_from_camera = s.stair_from_camera;
   observation.depth = s.with_depth_image ? &rendered.depth : nullptr;
+  observation.risers_labelled = !s.risers_unlabelled || s.risers_claimed_labelled;
   StairModelEstimator estimator(params);
   estimator.estimate(observation, result.estimate);
   result.surfaces = estimator.debug().surfaces;

@@ -98,7 +98,7 @@ TEST(StairPlausibility, DescendingFlightShowsNoRiser) {
   // From above the treads' free fits take in the nosings' mixed depth: tilts of tens of
   // degrees are no evidence there.
   const StairEstimate down = stairOf(
-      kDown, {step(0.18, NAN, true, false, 25.0, NAN), step(0.18, 0.27, true, false, 1.0, NAN)});
+      kDown, {step(0.18, NAN, true, false, 1.0, NAN), step(0.18, 0.27, true, false, 25.0, NAN)});
   EXPECT_EQ(findImplausibility(down, params), Implausibility::kNone);
   // A face towards the robot below a "step" of a descending flight (a door jamb).
   StairEstimate jamb = down;
@@ -111,10 +111,59 @@ TEST(StairPlausibility, DescendingFlightShowsNoRiser) {
   EXPECT_EQ(findImplausibility(jamb, params), Implausibility::kNone);
 }
 
+// A descent seen by its treads alone: the landing, and the tread a rise below it.
+StairEstimate descentOfTwoTreads(double landing_tilt_deg, double lower_tilt_deg) {
+  return stairOf(kDown, {step(0.17, NAN, true, false, landing_tilt_deg, NAN),
+                         step(NAN, 0.28, true, false, lower_tilt_deg, NAN)});
+}
+
+TEST(StairPlausibility, DescentStartsFromALevelLanding) {
+  const StairModelParams params;
+  // A real descent: the landing level (its free fit within a degree), the tread below it
+  // tilted by the nosing's mixed depth.
+  EXPECT_EQ(findImplausibility(descentOfTwoTreads(0.8, 18.0), params), Implausibility::kNone);
+  // A 13 degree ramp seen from its top, the floor 0.25 m below its far part as the "tread".
+  EXPECT_EQ(findImplausibility(descentOfTwoTreads(13.2, 0.0), params),
+            Implausibility::kTiltedLanding);
+  // Just inside the level limit the landing is level.
+  EXPECT_EQ(findImplausibility(descentOfTwoTreads(kMaxLevelTreadTiltDeg - 0.1, 0.0), params),
+            Implausibility::kNone);
+  // A landing fitted vertical is a sliver of its edge, no ramp: the level tread below decides.
+  EXPECT_EQ(findImplausibility(descentOfTwoTreads(89.9, 0.0), params), Implausibility::kNone);
+  // Ascending, the first step is no landing: a tilted first tread under which its riser was
+  // seen passes where the next tread is level.
+  const StairEstimate up = stairOf(
+      kUp, {step(0.17, 0.28, true, true, 13.2, 0.17), step(0.17, NAN, true, true, 0.0, 0.17)});
+  EXPECT_EQ(findImplausibility(up, params), Implausibility::kNone);
+}
+
+TEST(StairPlausibility, ShortFlightNeedsALevelTread) {
+  const StairModelParams params;
+  // Two table legs (5 cm faces) the masks call tread, seen from above: both "treads" fitted
+  // vertical.
+  EXPECT_EQ(findImplausibility(descentOfTwoTreads(90.0, 89.9), params),
+            Implausibility::kNoLevelTread);
+  // One level tread is enough: the other a sliver of the landing's edge.
+  EXPECT_EQ(findImplausibility(descentOfTwoTreads(90.0, 0.7), params), Implausibility::kNone);
+  // Ascending with risers: treads tilted 6-7 degrees under a ramp's two "risers".
+  const StairEstimate ramp = stairOf(
+      kUp, {step(0.12, 0.40, true, true, 6.5, 0.12), step(0.12, NAN, true, true, 7.0, 0.12)});
+  EXPECT_EQ(findImplausibility(ramp, params), Implausibility::kNoLevelTread);
+  // No tread with a defined fit: nothing to test (far treads' fits are often undefined).
+  StairEstimate unmeasured = ramp;
+  for (StairStepEstimate& s : unmeasured.steps) s.tread_tilt_deg = NAN;
+  EXPECT_EQ(findImplausibility(unmeasured, params), Implausibility::kNone);
+  // In a flight of four the far treads' fits blur: the gate does not ask for a level one.
+  StairEstimate longer = ramp;
+  longer.steps.insert(longer.steps.begin() + 1, 2, step(0.12, 0.40, true, true, 6.0, 0.12));
+  EXPECT_EQ(findImplausibility(longer, params), Implausibility::kNone);
+}
+
 TEST(StairPlausibility, NoStairIsNothingToRefuse) {
   EXPECT_EQ(findImplausibility(StairEstimate(), StairModelParams()), Implausibility::kNone);
   EXPECT_STREQ(implausibilityName(Implausibility::kNone), "plausible");
   EXPECT_STREQ(implausibilityName(Implausibility::kTiltedTread), "tread alone not level");
+  EXPECT_STREQ(implausibilityName(Implausibility::kNoLevelTread), "no level tread");
 }
 
 }  // namespace
