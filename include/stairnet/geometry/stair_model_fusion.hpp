@@ -6,6 +6,7 @@
 
 #include "stairnet/geometry/depth_surface_classifier.hpp"
 #include "stairnet/geometry/drop_off.hpp"
+#include "stairnet/geometry/level_band_labels.hpp"
 #include "stairnet/geometry/stair_model.hpp"
 #include "stairnet/surface_cloud.hpp"
 
@@ -56,6 +57,7 @@ class StairModelFusion {
   StairModelEstimator network_estimator_;
   StairModelEstimator depth_estimator_;
   DepthSurfaceClassifier classifier_;
+  LevelBandLabeler level_bands_;
   DropOffDetector drop_off_detector_;
   DropOff drop_off_;
   SurfaceCloudBuilder depth_cloud_builder_;

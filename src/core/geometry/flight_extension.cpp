@@ -36,6 +36,10 @@ constexpr double kMinStddev = 0.002;
 // A surface's evidence may lie on its edges' neighbours in at most this share.
 constexpr double kMaxAmbiguousShare = 0.5;
 constexpr double kEdgeBand = 0.15;
+// A new step's measured rise and run lie within this share of the flight's (at least
+// kMinUniformSlack, metres).
+constexpr double kUniformShare = 0.5;
+constexpr double kMinUniformSlack = 0.03;
 
 // Rank trunc(q (n - 1)), the lower middle for an even count; robust_statistics' quantile() takes
 // rank floor(q n), which moves the extension's results (one frame of make eval's 144).
@@ -59,6 +63,10 @@ double medianStddev(std::vector<float>& values, double median) {
 double riserX(const Plane& riser, double y, double z) {
   if (std::abs(riser.normal.x()) < 1e-6) return kNotEstimated;
   return -(riser.normal.y() * y + riser.normal.z() * z + riser.offset) / riser.normal.x();
+}
+
+bool uniform(double step, double typical) {
+  return std::abs(step - typical) <= std::max(kUniformShare * typical, kMinUniformSlack);
 }
 
 bool projects(const PinholeIntrinsics& k, const Eigen::Vector3d& camera_point) {
@@ -258,6 +266,12 @@ int FlightExtender::extendEnd(const FlightExtensionInput& input, const Flight& f
     measureCandidate(flight, min_points, candidate);
     if (!candidate.tread && !candidate.riser) break;
     if (candidate.tread && !candidate.riser && !treadShowsNosing(flight, candidate)) break;
+    // A riser or tread measured far from the flight's run or rise off the joined step is not
+    // the next step (the joined step's own riser seen again, a wall's edge): the flight ends.
+    if ((candidate.riser && !uniform(std::abs(candidate.nosing_x - joined.nosing_x), run)) ||
+        (candidate.tread && !uniform(std::abs(candidate.height - joined.height), rise))) {
+      break;
+    }
     StairStepEstimate step = stepOf(flight, candidate, joined, estimate);
 
     // The rise and run between the new step and the one it joins, where both were measured (a

@@ -10,6 +10,7 @@ namespace {
 
 constexpr double kDepthTreadTiltDeg = 4.0;
 constexpr int kMaxUnconfirmedSteps = 3;
+constexpr int kMinLevelBandSteps = 3;
 
 // The depth labels are the depth's own classes: the relabeler has nothing to correct there.
 StairModelParams depthEstimatorParams(StairModelParams params) {
@@ -29,6 +30,14 @@ StairModelParams networkEstimatorParams(StairModelParams params) {
     params.max_tread_tilt_deg = std::min(params.max_tread_tilt_deg, kDepthTreadTiltDeg);
   }
   return params;
+}
+
+// Levels on the depth clouds' grid, as large as a surface must be.
+LevelBandParams levelBandParams(const StairModelParams& params) {
+  LevelBandParams levels;
+  levels.stride = std::max(params.depth_cloud_stride, 1);
+  levels.min_pixels = params.min_surface_pixels;
+  return levels;
 }
 
 CloudParams depthCloudParams(const StairModelParams& params) {
@@ -101,6 +110,7 @@ StairModelFusion::StairModelFusion(StairModelParams params)
       network_estimator_(networkEstimatorParams(params)),
       depth_estimator_(depthEstimatorParams(params)),
       classifier_(params.depth_surfaces),
+      level_bands_(levelBandParams(params)),
       depth_cloud_builder_(depthCloudParams(params)) {}
 
 void StairModelFusion::setParams(const StairModelParams& params) {
@@ -108,6 +118,7 @@ void StairModelFusion::setParams(const StairModelParams& params) {
   network_estimator_.setParams(networkEstimatorParams(params));
   depth_estimator_.setParams(depthEstimatorParams(params));
   classifier_.setParams(params.depth_surfaces);
+  level_bands_ = LevelBandLabeler(levelBandParams(params));
   depth_cloud_builder_.setParams(depthCloudParams(params));
 }
 
@@ -141,6 +152,19 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
     depth_clouds_.riser.clear();
     depth_clouds_.riser_pixels.clear();
     depth_estimator_.estimate(from_depth, depth_estimate_);
+  }
+  if (!depthStairIsPlausible(depth_estimate_, params_) &&
+      level_bands_.label(*observation.depth, observation.intrinsics, up_camera, depth_labels_) >
+          0) {
+    // Looking down a flight, the treads below the landing show as bands too thin for the
+    // classifier; their heights still stand out. Tread-like surfaces only, as above.
+    depth_cloud_builder_.build(depth_labels_, *observation.depth, observation.intrinsics, cv::Mat(),
+                               ColorOrder::kBGR, depth_clouds_);
+    depth_clouds_.riser.clear();
+    depth_clouds_.riser_pixels.clear();
+    depth_estimator_.estimate(from_depth, depth_estimate_);
+    // Two levels are as often a seat above a floor: thin bands must make three steps.
+    if (depth_estimate_.step_count < kMinLevelBandSteps) depth_estimate_.clear();
   }
   if (!depthStairIsPlausible(depth_estimate_, params_)) {
     const bool gravity = depth_estimate_.gravity_aligned;

@@ -31,6 +31,7 @@ std::array<std::vector<Row>, 3> printSourceTables(const SourceResults& results) 
   const auto percent = [](int a, int b) { return b > 0 ? 100.0 * a / b : NAN; };
   for (std::size_t s = 0; s < kEvaluatedSources.size(); ++s) {
     const std::vector<FrameResult>& seen = results.seen[s];
+    if (seen.empty()) continue;  // a source not evaluated (--depth-only)
     const std::vector<FrameResult> descending_steps = select(
         seen, [](const FrameResult& f) { return !f.gt_ascending && f.gt_visible_steps >= 2; });
     const std::vector<FrameResult> descending_edge = select(

@@ -52,6 +52,8 @@ struct Options {
   int single_steps = 0;
   int top_edge = 0;
   bool verbose = false;
+  // Without --model: the depth source's table alone (its classifier needs no network).
+  bool depth_only = false;
   int only = -1;  // evaluate just this scene index, printing every step
 };
 
@@ -61,7 +63,7 @@ void usage() {
          "                           [--stride K] [--gt-lines] [--no-extension] [--no-relabel]\n"
          "                           [--surface-source fused|network|depth] [--non-stair N]\n"
          "                           [--single-steps N] [--top-edge N] [--json OUT]\n"
-         "                           [--foothold-breakdown CSV] [--verbose]\n"
+         "                           [--foothold-breakdown CSV] [--depth-only] [--verbose]\n"
          "  --scenes N   generated scenes (default 200)\n"
          "  --seed S     base seed; scene i uses deriveSeed(S, i) (default 1)\n"
          "  --model F    also evaluate the network's masks and lines (skipped if F is absent)\n"
@@ -73,6 +75,7 @@ void usage() {
          "  --non-stair N     scenes without a stair for the false stairs (make eval: 200)\n"
          "  --single-steps N  single steps and curbs, one-step stairs (make eval: 50)\n"
          "  --top-edge N      descending views from 2-4 m, drop-offs (make eval: 100)\n"
+         "  --depth-only without --model: the depth source's table too (no network run)\n"
          "  --json OUT   write the rows as JSON\n"
          "  --foothold-breakdown CSV  one row per estimated step at 0.5-3 m: its foothold against\n"
          "               the true tread (slacks, edge errors and sigmas)\n";
@@ -118,6 +121,8 @@ Options parse(int argc, char** argv) {
       o.single_steps = std::stoi(value());
     } else if (arg == "--top-edge") {
       o.top_edge = std::stoi(value());
+    } else if (arg == "--depth-only") {
+      o.depth_only = true;
     } else if (arg == "--verbose") {
       o.verbose = true;
     } else if (arg == "--only") {
@@ -192,7 +197,11 @@ class StairEvaluation {
     input_.depth = frame_.depth_mm;
     input_.depth_intrinsics = intrinsics_;
     groundTruthMasks(index, seed, truth);
-    if (network_) networkMasks(index, seed, truth);
+    if (network_) {
+      networkMasks(index, seed, truth);
+    } else if (options_.depth_only) {
+      depthSource(truth);
+    }
   }
 
   int report();
@@ -275,6 +284,31 @@ class StairEvaluation {
           stairDirectionName(r.stair.direction), 1e3 * net.rise_error, 1e3 * net.run_error,
           1e3 * net.nosing_error, frame_precision.total[1], frame_precision.percent(1),
           frame_precision.on_background[1], eval::stepMatches(frame_, truth, r.stair).c_str());
+    }
+  }
+
+  // The depth source alone, as its row of the per-source tables with the network blind.
+  void depthSource(const Truth& truth) {
+    StairObservation observation;
+    observation.clouds = &blind_clouds_;
+    observation.intrinsics = intrinsics_;
+    observation.line_image_size = frame_.bgr.size();
+    observation.target_from_camera = frame_.world_from_camera;
+    observation.gravity = *pose_.gravity;
+    observation.depth = &frame_.depth_mm;
+    for (std::size_t s = 0; s < source_fusions_.size(); ++s) {
+      if (eval::kEvaluatedSources[s] != SurfaceSource::kDepth) continue;
+      StairEstimate estimate;
+      source_fusions_[s]->estimate(observation, estimate);
+      sources_.seen[s].push_back(eval::compare(frame_, truth, estimate, 0.0));
+      sources_.blind[s].push_back(sources_.seen[s].back());
+      if (options_.verbose) {
+        const eval::FrameResult& seen = sources_.seen[s].back();
+        std::printf("          source depth: det %d steps %d of %d dir %s :: %s | %s\n",
+                    seen.detected, seen.steps, seen.gt_visible_steps,
+                    stairDirectionName(estimate.direction), eval::describeSteps(estimate).c_str(),
+                    eval::stepMatches(frame_, truth, estimate).c_str());
+      }
     }
   }
 
@@ -362,7 +396,7 @@ int StairEvaluation::report() {
                          {"network", network_ ? &net_footholds_ : nullptr, 50.0}},
                         true);
   std::array<std::vector<eval::Row>, 3> source_rows;
-  if (network_) source_rows = eval::printSourceTables(sources_);
+  if (network_ || options_.depth_only) source_rows = eval::printSourceTables(sources_);
   const eval::NonStairResults non_stair =
       options_.only >= 0
           ? eval::NonStairResults()

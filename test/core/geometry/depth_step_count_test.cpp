@@ -1,0 +1,75 @@
+// Step counts of the depth alone (StairModelFusion, surface source depth, the network seeing
+// nothing) on generated D435i-like frames: each scene is one that an earlier version
+// miscounted (stairnet_stair_eval --depth-only, seed 1).
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "generated_scene.hpp"
+#include "stairnet/geometry/stair_model_fusion.hpp"
+#include "stairnet/synth/visible_steps.hpp"
+
+namespace stairnet {
+namespace {
+
+struct DepthCount {
+  int visible = 0;  // ground truth
+  StairEstimate estimate;
+  double true_rise = 0.0, true_run = 0.0;
+  bool ascending = true;
+};
+
+DepthCount countFromDepth(int index) {
+  const test::GeneratedScene scene(index);
+  const SurfaceClouds none;
+  StairObservation observation = scene.observation(true);
+  observation.clouds = &none;
+  StairModelParams params;
+  params.surface_source = SurfaceSource::kDepth;
+  StairModelFusion fusion(params);
+  DepthCount count;
+  fusion.estimate(observation, count.estimate);
+  count.visible =
+      static_cast<int>(synth::visibleSteps(scene.frame, params.min_surface_pixels).size());
+  count.true_rise = scene.frame.geometry.shape.rise;
+  count.true_run = scene.frame.geometry.shape.run;
+  count.ascending = scene.frame.geometry.direction == synth::StairDirection::kAscending;
+  return count;
+}
+
+TEST(DepthStepCount, ExtensionStopsWhereTheDepthMovesAStepOffTheRun) {
+  // Ascending from 2.59 m (scene 49): past the top visible riser the extension's refinement
+  // found the same riser again, a "step" 3.6 cm behind it, and that run made the whole stair
+  // inconsistent. The extension now ends there: all 10 visible steps, runs uniform.
+  const DepthCount c = countFromDepth(49);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_TRUE(c.ascending);
+  EXPECT_EQ(c.visible, 10);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  for (const StairStepEstimate& step : c.estimate.steps) {
+    if (std::isfinite(step.run)) {
+      EXPECT_NEAR(step.run, c.true_run, 0.25 * c.true_run);
+    }
+  }
+}
+
+TEST(DepthStepCount, ThinTreadsBelowTheLandingCountFromTheirLevels) {
+  // Descending from 1.74 m (scene 136): the three treads below the landing show as bands too
+  // thin for the classifier, which finds only the landing and the floor far below (no flight).
+  // Their heights stand out of the unlabelled pixels': all 4 visible steps, a rise apart.
+  const DepthCount c = countFromDepth(136);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_FALSE(c.ascending);
+  EXPECT_EQ(c.estimate.direction, StairDirection::kDescending);
+  EXPECT_EQ(c.visible, 4);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.01);
+  for (std::size_t i = 1; i < c.estimate.steps.size(); ++i) {
+    EXPECT_NEAR(c.estimate.steps[i - 1].height - c.estimate.steps[i].height, c.true_rise, 0.02)
+        << "step " << i;
+  }
+}
+
+}  // namespace
+}  // namespace stairnet
