@@ -66,6 +66,7 @@ class StairModelFusion {
   SurfaceClouds no_clouds_;
   StairEstimate network_estimate_;
   StairEstimate depth_estimate_;
+  StairEstimate level_band_estimate_;  // the depth's third pass, on the level bands
   std::string depth_problem_;
 };
 

@@ -153,18 +153,24 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
     depth_clouds_.riser_pixels.clear();
     depth_estimator_.estimate(from_depth, depth_estimate_);
   }
-  if (!depthStairIsPlausible(depth_estimate_, params_) &&
-      level_bands_.label(*observation.depth, observation.intrinsics, up_camera, depth_labels_) >
-          0) {
+  const bool plausible = depthStairIsPlausible(depth_estimate_, params_);
+  const bool descending = plausible && depth_estimate_.direction == StairDirection::kDescending;
+  if ((!plausible || descending) && level_bands_.label(*observation.depth, observation.intrinsics,
+                                                       up_camera, depth_labels_) > 0) {
     // Looking down a flight, the treads below the landing show as bands too thin for the
     // classifier; their heights still stand out. Tread-like surfaces only, as above.
     depth_cloud_builder_.build(depth_labels_, *observation.depth, observation.intrinsics, cv::Mat(),
                                ColorOrder::kBGR, depth_clouds_);
     depth_clouds_.riser.clear();
     depth_clouds_.riser_pixels.clear();
-    depth_estimator_.estimate(from_depth, depth_estimate_);
+    depth_estimator_.estimate(from_depth, level_band_estimate_);
     // Two levels are as often a seat above a floor: thin bands must make three steps.
-    if (depth_estimate_.step_count < kMinLevelBandSteps) depth_estimate_.clear();
+    const bool found = level_band_estimate_.step_count >= kMinLevelBandSteps &&
+                       depthStairIsPlausible(level_band_estimate_, params_);
+    if (found && (!plausible || (level_band_estimate_.direction == StairDirection::kDescending &&
+                                 level_band_estimate_.step_count > depth_estimate_.step_count))) {
+      std::swap(depth_estimate_, level_band_estimate_);
+    }
   }
   if (!depthStairIsPlausible(depth_estimate_, params_)) {
     const bool gravity = depth_estimate_.gravity_aligned;

@@ -71,5 +71,18 @@ TEST(DepthStepCount, ThinTreadsBelowTheLandingCountFromTheirLevels) {
   }
 }
 
+TEST(DepthStepCount, LevelBandsAddTheLowTreadsOfADescendingFlight) {
+  // Descending from 0.62 m (scene 75): the classifier's treads make a plausible flight of 10
+  // steps, but the lowest visible tread is a band too thin for its chords. The level bands'
+  // pass finds it too, and its longer flight down replaces the shorter: all 11 steps.
+  const DepthCount c = countFromDepth(75);
+  ASSERT_TRUE(c.estimate.detected);
+  EXPECT_EQ(c.estimate.direction, StairDirection::kDescending);
+  EXPECT_EQ(c.visible, 11);
+  EXPECT_EQ(c.estimate.step_count, c.visible);
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.01);
+  EXPECT_NEAR(c.estimate.mean_run, c.true_run, 0.01);
+}
+
 }  // namespace
 }  // namespace stairnet
