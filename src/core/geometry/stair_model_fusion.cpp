@@ -165,6 +165,7 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
                                ColorOrder::kBGR, depth_clouds_);
     depth_clouds_.riser.clear();
     depth_clouds_.riser_pixels.clear();
+    from_depth.risers_labelled = false;
     depth_estimator_.estimate(from_depth, level_band_estimate_);
     // Two levels are as often a seat above a floor: thin bands must make three steps.
     const bool found = level_band_estimate_.step_count >= kMinLevelBandSteps &&
