@@ -12,6 +12,7 @@ namespace {
 using test::Result;
 using test::run;
 using test::Scenario;
+using test::testIntrinsics;
 using test::TestStair;
 
 using test::ascendingFront;
@@ -95,6 +96,27 @@ TEST(StairModel, AFloorPatchLabelledTreadIsNoStepWhereTheDepthShowsTheFloorGoing
   const TestStair stair;
   Scenario s = floorPatchBefore(stair.run);
   s.with_depth_image = true;
+  const Result r = run(s);
+  ASSERT_TRUE(r.estimate.detected);
+  EXPECT_EQ(r.estimate.step_count, stair.steps);
+  EXPECT_NEAR(r.estimate.stair_pose.translation().x(), 0.0, 0.02);
+}
+
+// The depth labels stop a few rows short of the image border, so a floor patch labelled tread
+// there has a front edge inside the view. Where the floor test's probes in front of that edge
+// fall below the image, the view ends the patch, not a nosing: it is no step.
+TEST(StairModel, AFloorPatchEndingJustAboveTheImageBottomIsNoStep) {
+  const TestStair stair;
+  Scenario s = floorPatchBefore(stair.run);
+  s.with_depth_image = true;
+  // Slide the camera along the flight until the bottom image row meets the floor 3 cm in front
+  // of the patch.
+  const PinholeIntrinsics k = testIntrinsics();
+  const Eigen::Vector3d eye = s.stair_from_camera.translation();
+  const Eigen::Vector3d bottom_ray =
+      s.stair_from_camera.linear() * Eigen::Vector3d(0.0, (k.height - 1 - k.cy) / k.fy, 1.0);
+  const double bottom_x = eye.x() + (-stair.rise - eye.z()) / bottom_ray.z() * bottom_ray.x();
+  s.stair_from_camera.translation().x() += s.stray_x0 - 0.03 - bottom_x;
   const Result r = run(s);
   ASSERT_TRUE(r.estimate.detected);
   EXPECT_EQ(r.estimate.step_count, stair.steps);

@@ -148,7 +148,7 @@ bool surfaceGoesOnPastFront(const StairObservation& observation, const Surface& 
   const Eigen::Isometry3d camera_from_target = observation.target_from_camera.inverse();
   double y_low = 0.0, y_high = 0.0;
   lateralRange(tread, y_low, y_high);
-  int valid = 0, on_plane = 0;
+  int valid = 0, on_plane = 0, outside = 0;
   for (int s = 0; s < kFrontSamples; ++s) {
     const double y = y_low + (s + 0.5) / kFrontSamples * (y_high - y_low);
     // The probe must lie farther in front than the depth noise reaches: at a real nosing its
@@ -162,6 +162,10 @@ bool surfaceGoesOnPastFront(const StairObservation& observation, const Surface& 
     if (!(p.z() > 0.0)) continue;
     const int u = static_cast<int>(std::lround(k.fx * p.x() / p.z() + k.cx));
     const int v = static_cast<int>(std::lround(k.fy * p.y() / p.z() + k.cy));
+    if (u < 0 || v < 0 || u >= depth->cols || v >= depth->rows) {
+      ++outside;
+      continue;
+    }
     // Dark or shiny surfaces leave only speckles of valid depth: the nearest reading within a
     // few columns.
     double measured = kNotEstimated;
@@ -173,8 +177,11 @@ bool surfaceGoesOnPastFront(const StairObservation& observation, const Surface& 
     ++valid;
     on_plane += std::abs(measured - p.z()) <= planeTolerance(p.z() * p.z());
   }
-  // A third of the samples decide: near the camera the probe of the floor's mask edge often
-  // falls below the image or on dropouts.
+  // Most probes past the image border: the edge lies within a probe of where the view ends
+  // (depth labels stop a few rows short of it). Where the labels show risers, a nosing that
+  // close to the border shows its riser below it; without one, the view ends the surface.
+  if (observation.risers_labelled && outside >= 2 * kFrontSamples / 3) return true;
+  // Otherwise a third of the samples decide: near the camera the probe often falls on dropouts.
   return valid >= kFrontSamples / 3 && on_plane >= kFrontContinuesShare * valid;
 }
 
