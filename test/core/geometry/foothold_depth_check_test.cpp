@@ -67,6 +67,16 @@ Camera camera() {
   return c;
 }
 
+// camera() turned round: looking along -x, 30 degrees down.
+Camera cameraLookingBack() {
+  Camera c = camera();
+  const double pitch = 30.0 * M_PI / 180.0;
+  const Eigen::Vector3d forward(-std::cos(pitch), 0.0, -std::sin(pitch));
+  const Eigen::Vector3d right(0.0, 1.0, 0.0);
+  c.frame_from_camera.linear() << right, forward.cross(right), forward;
+  return c;
+}
+
 // CV_32FC1 metres, exact (no noise), 0 where a ray meets nothing.
 cv::Mat render(const Scene& scene, const Camera& c) {
   std::vector<Box> boxes = {
@@ -253,12 +263,8 @@ TEST(FootholdDepthCheck, TrimsARegionThatOverrunsTheNextRiser) {
 // Seen from beyond the next riser (the camera up the flight, looking back down), the riser's
 // face turns away and the tread's back lies behind the step above: the back is not checked.
 TEST(FootholdDepthCheck, ABackEdgeSeenFromUpTheFlightIsLeftAlone) {
-  Camera c = camera();
   // 1 m above tread 2 at x = 2.4, looking back (-x) 30 degrees down.
-  const double pitch = 30.0 * M_PI / 180.0;
-  const Eigen::Vector3d forward(-std::cos(pitch), 0.0, -std::sin(pitch));
-  const Eigen::Vector3d right(0.0, 1.0, 0.0);
-  c.frame_from_camera.linear() << right, forward.cross(right), forward;
+  Camera c = cameraLookingBack();
   c.frame_from_camera.translation() = Eigen::Vector3d(2.4, 0.0, 2.0 * kRise + 1.0);
   const Checked r =
       check(stepEstimate(kNosingX, -kHalfWidth, kRise, kBackX + 0.06), render(Scene(), c), c);
@@ -373,12 +379,8 @@ TEST(FootholdDepthCheck, ATrackedRegionInViewIsTrimmedLikeTheFramesOwn) {
 // One out of this frame's view (a step behind the robot) keeps what the tracker knows; the
 // frame's own check would withhold it as not seen.
 TEST(FootholdDepthCheck, ATrackedRegionOutOfViewKeepsItsRegionAndStatus) {
-  Camera c = camera();
   // Looking the other way (-x), 30 degrees down: the stair is behind the camera.
-  const double pitch = 30.0 * M_PI / 180.0;
-  const Eigen::Vector3d forward(-std::cos(pitch), 0.0, -std::sin(pitch));
-  const Eigen::Vector3d right(0.0, 1.0, 0.0);
-  c.frame_from_camera.linear() << right, forward.cross(right), forward;
+  Camera c = cameraLookingBack();
   const cv::Mat depth = render(Scene(), c);
   const Checked tracked = check(stepEstimate(kNosingX - 0.06), depth, c, true);
   ASSERT_TRUE(tracked.before.usable());
