@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace stairnet {
 
@@ -33,6 +34,15 @@ constexpr double kViewProbeSpacing = 0.05;
 // A camera less than kMinViewHeight above the plane sees no tread at all (the tread above it
 // shows its riser).
 constexpr double kMinViewHeight = 0.03;
+
+// The standard deviation of normal values from their median absolute deviation; `values` is
+// reordered. 0 when empty.
+double robustSigma(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  const double middle = upperMedian(values);
+  for (double& value : values) value = std::abs(value - middle);
+  return 1.4826 * upperMedian(values);
+}
 
 // A region nothing could check is withheld, unless it is flagged for a reason already.
 void markNotSeen(Foothold& foothold) {
@@ -78,6 +88,25 @@ bool inView(const TreadPlaneSampler& sampler, const Foothold& foothold) {
   return false;
 }
 
+// Each stretch of a front or back finds its edge where the stretch's middle crosses it (the
+// median of its line turns there), so an edge turned against the region lies further in at one
+// end of each stretch. A straight line through the stretches' found edges (trim by position
+// along the edge) gives the trim at the region's two ends: the larger, or -inf with fewer than
+// two stretches that found the edge.
+double trimAtEnds(const std::vector<Eigen::Vector2d>& found, double v_start, double v_end) {
+  if (found.size() < 2) return -INFINITY;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& f : found) mean += f / static_cast<double>(found.size());
+  double vv = 0.0, vt = 0.0;
+  for (const Eigen::Vector2d& f : found) {
+    vv += (f.x() - mean.x()) * (f.x() - mean.x());
+    vt += (f.x() - mean.x()) * (f.y() - mean.y());
+  }
+  if (!(vv > 0.0)) return -INFINITY;
+  const double slope = vt / vv;
+  return mean.y() + slope * ((slope > 0.0 ? v_end : v_start) - mean.x());
+}
+
 void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
                    const FootholdParams& params, const FootholdDepthView& view, bool tracked,
                    Foothold& foothold) {
@@ -104,15 +133,17 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
 
   // The region's own pixels: their offset from the plane (the fit's bias), and whether most of
   // them see past it (the region is not over this tread at all).
-  std::vector<double> on_plane;
+  std::vector<double> on_plane, scaled;
   int farther = 0, valid = 0;
   for (double u = 0.5 * kInteriorSpacing; u < foothold.depth; u += kInteriorSpacing) {
     for (double v = 0.5 * kInteriorSpacing; v < foothold.width; v += kInteriorSpacing) {
-      double r, tolerance;
-      if (!sampler.residual(u, v, r, tolerance)) continue;
+      double r, tolerance, z;
+      if (!sampler.residual(u, v, r, tolerance, nullptr, 0.0, &z)) continue;
       ++valid;
       if (r > tolerance) ++farther;
-      if (std::abs(r) <= tolerance) on_plane.push_back(r);
+      if (std::abs(r) > tolerance) continue;
+      on_plane.push_back(r);
+      scaled.push_back(r / (z * z));
     }
   }
   if (valid > 0 && farther > static_cast<int>(on_plane.size()) && 2 * farther >= valid) {
@@ -124,6 +155,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   const bool seen =
       on_plane.size() >= kMinPlanePoints && 2 * on_plane.size() >= static_cast<std::size_t>(valid);
   const double offset = seen ? upperMedian(on_plane) : 0.0;
+  if (seen) sampler.setNoisePerSquareMetre(robustSigma(scaled));
 
   // The band of the region the depth sees on its plane: the rows across it where a stretch of
   // the line lies on the plane (a descending flight hides each tread's part behind the step
@@ -182,6 +214,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   // one seen whose edge the depth does not show leaves the front unchecked.
   double front = 0.0;
   bool front_checked = false, front_unchecked = false;
+  std::vector<Eigen::Vector2d> front_edges, back_edges;
   const double front_width = width - right - left;
   const int front_segments =
       std::max(1, static_cast<int>(std::lround(front_width / kSegmentLength)));
@@ -195,6 +228,8 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
         band_start, depth, params.front_margin, false);
     if (scan.trim < 0.0) continue;
     front = std::max(front, scan.trim);
+    if (std::isfinite(scan.edge_trim))
+      front_edges.emplace_back(v0 + 0.5 * front_segment, scan.edge_trim);
     front_checked = front_checked || scan.verified;
     front_unchecked = front_unchecked || (scan.seen && !scan.verified);
   }
@@ -215,7 +250,11 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
         },
         std::min(kScanStart, 0.5 * depth), depth, params.back_margin, true);
     if (scan.verified && scan.trim > 0.0) back = std::max(back, scan.trim);
+    if (scan.verified && std::isfinite(scan.edge_trim))
+      back_edges.emplace_back(v0 + 0.5 * front_segment, scan.edge_trim);
   }
+  front = std::max(front, trimAtEnds(front_edges, right, right + front_width));
+  back = std::max(back, trimAtEnds(back_edges, right, right + front_width));
 
   if (front > 0.0 || back > 0.0 || right > 0.0 || left > 0.0)
     rebuildRegion(foothold, front, back, right, left, params);

@@ -1,5 +1,8 @@
 #include "tread_line_scan.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "stairnet/depth_pixel.hpp"
 #include "stairnet/geometry/depth_tolerance.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
@@ -25,6 +28,18 @@ constexpr int kMinValidPoints = 3;
 constexpr double kMinIncidenceSine = 0.1;
 // The pixel footprint across a line is measured over this distance on the plane.
 constexpr double kFootprintProbe = 0.01;
+
+// The largest bias of a mean of depths rounded to the disparity step q at depth z, with
+// Gaussian noise sigma_per_m2 * z^2 before the rounding: the rounding error is a sawtooth of
+// amplitude q / 2, whose first harmonic (amplitude q / pi) the noise damps by
+// exp(-2 pi^2 sigma^2 / q^2). The measured spread holds the rounding's own (q^2 / 12).
+double roundingBias(double z, double sigma_per_m2) {
+  const double q = z * z * kDisparityStep / kFocalBaseline;
+  if (!(q > 0.0)) return 0.0;
+  const double spread = sigma_per_m2 * z * z;
+  const double variance = std::max(0.0, spread * spread - q * q / 12.0);
+  return std::min(0.5 * q, q / M_PI * std::exp(-2.0 * M_PI * M_PI * variance / (q * q)));
+}
 
 }  // namespace
 
@@ -62,7 +77,7 @@ bool TreadPlaneSampler::inImage(double u, double v) const {
 }
 
 bool TreadPlaneSampler::residual(double u, double v, double& residual, double& tolerance,
-                                 Eigen::Vector2d* seen) const {
+                                 Eigen::Vector2d* seen, double offset, double* plane_depth) const {
   Eigen::Vector2d pixel;
   if (!pixelOf(point(u, v), pixel)) return false;
   const int col = static_cast<int>(std::lround(pixel.x()));
@@ -76,10 +91,12 @@ bool TreadPlaneSampler::residual(double u, double v, double& residual, double& t
   const double plane_z = plane_in_camera_.rayParameter(Eigen::Vector3d::Zero(), ray);
   if (!(plane_z > 0.0)) return false;
   residual = measured - plane_z;
+  if (plane_depth) *plane_depth = plane_z;
   tolerance = planeTolerance(plane_z * plane_z) + kPlaneHeightError / incidence;
   if (seen) {
-    const Eigen::Vector3d on_plane = frame_from_camera_ * Eigen::Vector3d(plane_z * ray);
-    *seen = Eigen::Vector2d(climb_.dot(on_plane - origin_), lateral_.dot(on_plane - origin_));
+    const Eigen::Vector3d on_surface =
+        frame_from_camera_ * Eigen::Vector3d((plane_z + offset) * ray);
+    *seen = Eigen::Vector2d(climb_.dot(on_surface - origin_), lateral_.dot(on_surface - origin_));
   }
   return true;
 }
@@ -94,7 +111,7 @@ LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, in
     double r, tolerance;
     Eigen::Vector2d seen;
     const double point_u = u + i * du, point_v = v + i * dv;
-    if (!residual(point_u, point_v, r, tolerance, &seen)) continue;
+    if (!residual(point_u, point_v, r, tolerance, &seen, offset)) continue;
     residuals_.push_back(r - offset);
     shifts_.push_back(inward_sign * (along_u ? seen.y() - point_v : seen.x() - point_u));
     tolerance_sum += tolerance;
@@ -124,7 +141,9 @@ LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, in
   if (!along_u) {
     const Eigen::Vector3d mid = point(mid_u, mid_v);
     const double across = std::abs(climb_.dot(mid - camera_));
-    if (across > 0.0) verdict.growth = (camera_from_frame_ * mid).z() / across;
+    const double z = (camera_from_frame_ * mid).z();
+    if (across > 0.0) verdict.growth = z / across;
+    verdict.rounding = roundingBias(z, noise_per_m2_);
   }
   return verdict;
 }

@@ -40,6 +40,10 @@ constexpr double kJumpFactor = 2.0;
 constexpr double kJumpMargin = 0.02;
 // Scans start this far inside the region (at most half its extent).
 constexpr double kScanStart = 0.06;
+// The D435's disparity step (1/8 pixel) over its focal length times baseline (383 px, 50 mm):
+// a depth z is rounded to steps of z^2 * kDisparityStep / kFocalBaseline.
+constexpr double kDisparityStep = 0.125;
+constexpr double kFocalBaseline = 19.2;
 
 enum class LineState { kUnknown, kOnPlane, kFarther, kNearer };
 
@@ -53,6 +57,11 @@ struct LineVerdict {
   // How fast the residual grows past an edge across the line (metres of depth per metre): the
   // ray past the edge meets the riser or wall through it, z / (distance to it across the line).
   double growth = 0.0;
+  // How far the stereo matcher's disparity rounding may bias the line's residual: every pixel of
+  // a line across the climb lies at about one depth, so the rounding does not average out over
+  // the line (up to half a step, 2.9 cm at 3 m) unless the noise dithers it. A residual grown
+  // that much more may still read under the threshold.
+  double rounding = 0.0;
   // How far inside the line's position (towards the region's middle, by line()'s inward_sign)
   // its pixels see the plane, the median: a pixel's ray meets the plane up to half a pixel off
   // the point it was read for, by as much as 1.5 cm at 3 m along the climb.
@@ -70,9 +79,18 @@ class TreadPlaneSampler {
   // Measured minus plane depth (metres, camera z) of the pixel that sees the plane at (u, v),
   // and the depth tolerance there: the sensor's (planeTolerance) plus the plane's own error
   // along that ray; false where unknown (behind the camera, outside the image, no depth).
-  // seen: where the pixel's ray meets the plane, in region coordinates (u, v).
+  // seen: where the pixel's ray meets the surface the depth shows, the plane moved `offset`
+  // metres of camera z along the rays (the region's own residual), in region coordinates
+  // (u, v). At a grazing angle a plane a few millimetres off in height sees the tread
+  // centimetres further along the climb than where its ray meets the plane.
+  // plane_depth: the plane's camera z along that ray.
   bool residual(double u, double v, double& residual, double& tolerance,
-                Eigen::Vector2d* seen = nullptr) const;
+                Eigen::Vector2d* seen = nullptr, double offset = 0.0,
+                double* plane_depth = nullptr) const;
+
+  // The depth's noise on this tread, sigma per square metre of range (the z^2 noise), as the
+  // region's own pixels show it: it dithers the disparity rounding (LineVerdict::rounding).
+  void setNoisePerSquareMetre(double sigma) { noise_per_m2_ = sigma; }
 
   // The verdict on `count` points from (u, v) in steps of (du, dv), residuals less `offset`.
   // inward_sign: +1 where the region's middle lies at larger u (a line along v) or v (along u)
@@ -97,6 +115,7 @@ class TreadPlaneSampler {
   Eigen::Vector3d origin_, climb_, lateral_;
   Eigen::Isometry3d frame_from_camera_;
   std::vector<double> residuals_, shifts_;
+  double noise_per_m2_ = 0.0;
 };
 
 // What one scan found: how far to move the edge in (0: the support reaches past the margin, or
@@ -106,6 +125,9 @@ struct EdgeScan {
   double trim = 0.0;
   bool verified = false;
   bool seen = false;  // any line of the scan had depth on it
+  // Where the scan found the edge: the trim before it is clamped at 0 (negative: the edge lies
+  // that far outside the margin); NaN where no edge was found.
+  double edge_trim = NAN;
 };
 
 // The lines of one scan: line_at(offset) at `offset` metres inside the region's edge (negative:
@@ -153,12 +175,13 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
   // against the line: a pixel.
   const auto gradual_lag = [](const LineVerdict& line) {
     return kLineStep + line.inward_shift +
-           line.threshold / std::clamp(line.growth, kMinGrowth, kMaxGrowth);
+           (line.threshold + line.rounding) / std::clamp(line.growth, kMinGrowth, kMaxGrowth);
   };
   const auto trim_after = [&](double edge_offset, const LineVerdict& verdict) {
     const bool jump = std::abs(verdict.residual) > kJumpFactor * verdict.threshold + kJumpMargin;
     const double lag = jump ? kLineStep + verdict.pixel : gradual_lag(verdict);
-    scan.trim = std::max(0.0, edge_offset + lag + margin);
+    scan.edge_trim = edge_offset + lag + margin;
+    scan.trim = std::max(0.0, scan.edge_trim);
     scan.verified = true;
     return scan;
   };
