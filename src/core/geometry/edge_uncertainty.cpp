@@ -71,8 +71,12 @@ void edgeUncertainties(const StairEstimate& estimate, std::vector<EdgeUncertaint
     };
     e.nosing = combine(finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
     e.back = combine(finiteOr(step.back_stddev, 0.0), turn, next_residual);
-    e.start_side = finiteOr(step.start_side_stddev, 0.0);
-    e.end_side = finiteOr(step.end_side_stddev, 0.0);
+    // A turned direction moves the sides' ends across as well, by half the tread's depth.
+    const double tread_depth =
+        std::isfinite(step.run) && step.run > 0.0 ? step.run : finiteOr(step.visible_depth, 0.0);
+    const double side_turn = yaw * 0.5 * tread_depth;
+    e.start_side = std::hypot(finiteOr(step.start_side_stddev, 0.0), side_turn);
+    e.end_side = std::hypot(finiteOr(step.end_side_stddev, 0.0), side_turn);
   }
 }
 

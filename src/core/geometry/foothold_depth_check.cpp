@@ -1,4 +1,5 @@
 #include "stairnet/geometry/foothold_depth_check.hpp"
+#include "stairnet/geometry/edge_uncertainty.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
 #include "tread_line_scan.hpp"
 
@@ -109,7 +110,7 @@ double trimAtEnds(const std::vector<Eigen::Vector2d>& found, double v_start, dou
 
 void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
                    const FootholdParams& params, const FootholdDepthView& view, bool tracked,
-                   Foothold& foothold) {
+                   double yaw_rad, Foothold& foothold) {
   Plane plane;
   if (step.has_tread) {
     plane = step.tread_plane;
@@ -193,6 +194,11 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     const int side_points = std::max(2, static_cast<int>(band_depth / kSidePointSpacing) + 1);
     const double side_spacing = band_depth / (side_points - 1);
     const double side_start = std::min(kScanStart, 0.5 * width);
+    // A side scan finds the side where the band's middle crosses it; a direction turned by the
+    // flight's yaw uncertainty moves the side across at the region's ends, which no scan sees.
+    const double band_middle = 0.5 * (band_start + band_end);
+    const double side_margin = params.side_margin + params.sigma_k * finiteOr(yaw_rad, 0.0) *
+                                                        std::max(band_middle, depth - band_middle);
     // Where the view ends (the image border) the region stops, inset by the margin: no edge
     // there to check.
     const auto side_trim = [&](bool right_side, bool at_border) {
@@ -202,7 +208,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
             return sampler.line(band_start, v, side_spacing, 0.0, side_points, offset,
                                 right_side ? 1.0 : -1.0);
           },
-          side_start, width, params.side_margin, true);
+          side_start, width, side_margin, true);
       sides_checked = sides_checked && (scan.verified || at_border);
       return scan.trim < 0.0 ? width : scan.trim;
     };
@@ -267,9 +273,12 @@ void checkEach(const StairEstimate& estimate, const FootholdParams& params,
                const FootholdDepthView& view, bool tracked, std::vector<Foothold>& footholds) {
   if (!view.usable()) return;
   const std::size_t count = std::min(footholds.size(), estimate.steps.size());
+  std::vector<EdgeUncertainty> sigmas;
+  edgeUncertainties(estimate, sigmas);
   for (std::size_t i = 0; i < count; ++i) {
     if (!footholds[i].has_region) continue;
-    checkFoothold(estimate, estimate.steps[i], params, view, tracked, footholds[i]);
+    checkFoothold(estimate, estimate.steps[i], params, view, tracked, sigmas[i].yaw_rad,
+                  footholds[i]);
   }
 }
 

@@ -200,10 +200,14 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
     scan.verified = true;
     return scan;
   }
+  // Lines unknown between the last on the tread and the edge (the depth drops pixels at a jump)
+  // may hide the edge anywhere among them: it is taken at the first.
+  double last_on_tread = start;
   for (double offset = start - kLineStep; offset >= -(margin + kScanSlack); offset -= kLineStep) {
     verdict = line_at(offset);
     scan.seen = scan.seen || verdict.state != LineState::kUnknown;
-    if (is_edge(verdict)) return trim_after(offset, verdict);
+    if (is_edge(verdict)) return trim_after(std::max(offset, last_on_tread - kLineStep), verdict);
+    if (verdict.state == LineState::kOnPlane) last_on_tread = offset;
     // The tread seen on its plane past the margin: the support reaches that far.
     // (A line up to the threshold's lag past an edge may still read on the plane.)
     if (verdict.state == LineState::kOnPlane && offset <= -(margin + gradual_lag(verdict))) {
