@@ -15,7 +15,7 @@ struct Options {
   std::string model;
   std::string device = "cpu";
   std::string json;
-  std::string foothold_csv;  // one row per estimated step, both sources
+  std::string foothold_csv;  // one row per estimated step, every source scored
   int stride = 1;
   bool gt_lines = false;
   bool extend_flight = true;

@@ -148,6 +148,9 @@ class StairEvaluation {
       Stopwatch source_watch;
       source_fusions_[s]->estimate(observation, estimate);
       sources_.seen[s].push_back(eval::compare(frame_, truth, estimate, source_watch.lap()));
+      if (eval::kEvaluatedSources[s] == SurfaceSource::kFused) {
+        fused_footholds_.add(frame_, intrinsics_, estimate, index, foothold_csv_.get(), "fused");
+      }
       if (options_.verbose) {
         const eval::FrameResult& seen = sources_.seen[s].back();
         std::printf("          source %s: det %d steps %d of %d dir %s :: %s\n",
@@ -231,7 +234,8 @@ class StairEvaluation {
   std::vector<eval::FrameResult> gt_results_, net_results_;
   eval::SourceResults sources_;
   // Footholds per source, at the targets' 0.5-3 m.
-  eval::FootholdScorer gt_footholds_, net_footholds_;
+  // fused: the per-source study's fused surfaces (network masks and depth labels).
+  eval::FootholdScorer gt_footholds_, net_footholds_, fused_footholds_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> foothold_csv_{nullptr, &std::fclose};
   // The network's clouds as the node publishes them: the masks' points, and with ~filter_clouds
   // those on the estimated stair's surfaces.
@@ -269,7 +273,9 @@ void StairEvaluation::writeJsonReport(const std::vector<eval::Row>& gt_rows,
   }
   eval::writeNonStairJson(out, non_stair);
   out << ",\n  \"footholds\": {\"ground_truth_masks\": " << gt_footholds_.json();
-  if (network_) out << ", \"network\": " << net_footholds_.json();
+  if (network_) {
+    out << ", \"network\": " << net_footholds_.json() << ", \"fused\": " << fused_footholds_.json();
+  }
   out << "}\n}\n";
 }
 
@@ -290,7 +296,8 @@ int StairEvaluation::report() {
   }
   // Footholds per source; reported, not (yet) part of the exit status.
   eval::reportFootholds({{"ground-truth-masks", &gt_footholds_, 70.0},
-                         {"network", network_ ? &net_footholds_ : nullptr, 50.0}},
+                         {"network", network_ ? &net_footholds_ : nullptr, 50.0},
+                         {"fused", network_ ? &fused_footholds_ : nullptr, 50.0}},
                         true);
   std::array<std::vector<eval::Row>, 3> source_rows;
   if (network_ || options_.depth_only) source_rows = eval::printSourceTables(sources_);
