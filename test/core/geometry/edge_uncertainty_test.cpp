@@ -50,9 +50,9 @@ TEST(EdgeUncertainty, ARegularFlightKeepsItsStepsOwnSigmas) {
   }
 }
 
-TEST(EdgeUncertainty, RisersTurnedFromTheClimbingDirectionAddTheYawAtTheNosingsEnds) {
+TEST(EdgeUncertainty, RisersTurnedFromTheClimbingDirectionAddTheYawAtTheEdgesEnds) {
   // Every riser 0.02 rad off the climbing direction: the direction is off by that much, and
-  // the ends of a 1 m nosing by 0.5 m x 0.02 = 1 cm.
+  // the ends of a 1 m nosing by 0.5 m x 0.02 = 1 cm along the climb.
   StairEstimate estimate = flight(3);
   const double angle = 0.02;
   for (StairStepEstimate& step : estimate.steps)
@@ -61,7 +61,9 @@ TEST(EdgeUncertainty, RisersTurnedFromTheClimbingDirectionAddTheYawAtTheNosingsE
     EXPECT_NEAR(e.yaw_rad, angle, 1e-9);
     EXPECT_NEAR(e.nosing, std::hypot(0.002, 0.01), 1e-9);
     EXPECT_NEAR(e.back, std::hypot(0.002, 0.01), 1e-9);
-    EXPECT_NEAR(e.start_side, 0.002, 1e-12);  // the turn moves the ends along the climb
+    // The sides' ends move across by half the run (0.14 m) x 0.02 = 2.8 mm.
+    EXPECT_NEAR(e.start_side, std::hypot(0.002, 0.0028), 1e-9);
+    EXPECT_NEAR(e.end_side, std::hypot(0.002, 0.0028), 1e-9);
   }
   // Risers either side of the direction by the same angle: the RMS, as the spread.
   estimate.steps[1].riser_plane.normal = -Eigen::Vector3d(std::cos(angle), -std::sin(angle), 0.0);

@@ -403,6 +403,84 @@ TEST(FootholdDepthCheck, ATrackedSideOutOfTheImageCountsAsAtTheBorder) {
   EXPECT_NEAR(leftY(tracked.after), leftY(tracked.before), 1e-9);
 }
 
+// The tread plane (and the nosing) fitted 1.5 cm above the true tread, the nosing 6 cm in front
+// of the true one: at this view a pixel sees the tread 2.7 cm further along the climb than where
+// its ray meets the fitted plane. The scans place each pixel on the surface the depth shows (the
+// plane moved by the region's own offset), so the front still ends behind the true margin.
+TEST(FootholdDepthCheck, APlaneFittedAboveTheTreadTrimsToTheTrueNosing) {
+  const Camera c = camera();
+  const Checked r =
+      check(stepEstimate(kNosingX - 0.06, -kHalfWidth, kRise + 0.015), render(Scene(), c), c);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_front = kNosingX + kDefaults.front_margin;
+  EXPECT_GE(frontX(r.after), safe_front);
+  EXPECT_LE(frontX(r.after), safe_front + kMaxLag);
+}
+
+// The nosing turned 0.12 rad against the true one (14 cm in front of it at the right end, 2 cm
+// at the left): each 0.3 m stretch finds the nosing where its middle crosses it, which at the
+// outer stretches' ends lies up to 1.8 cm further in. The line through the stretches' edges
+// trims the front to the true margin at both of the region's ends.
+TEST(FootholdDepthCheck, ANosingTurnedAgainstTheTreadIsTrimmedAtItsWorseEnd) {
+  const Camera c = camera();
+  StairEstimate estimate = stepEstimate();
+  estimate.steps[0].nosing_start.x() = kNosingX - 0.14;
+  estimate.steps[0].nosing_end.x() = kNosingX - 0.02;
+  const Checked r = check(estimate, render(Scene(), c), c);
+  ASSERT_TRUE(r.after.has_region);
+  const double safe_front = kNosingX + kDefaults.front_margin;
+  EXPECT_GE(r.after.region[0].x(), safe_front);
+  EXPECT_GE(r.after.region[3].x(), safe_front);
+  EXPECT_LE(std::min(r.after.region[0].x(), r.after.region[3].x()), safe_front + kMaxLag);
+}
+
+// The sensor drops the pixels at a jump: no depth on the floor within 16 cm of the flight's
+// right side, which the tread's lines see from 3 cm to 8 cm past the side. The support is
+// shown only up to the last line on the tread, so the side is taken where the hole begins,
+// not where the floor reads farther beyond it.
+TEST(FootholdDepthCheck, ASideBehindADepthHoleIsTakenWhereTheHoleBegins) {
+  const Camera c = camera();
+  cv::Mat depth = render(Scene(), c);
+  for (int row = 0; row < depth.rows; ++row) {
+    for (int col = 0; col < depth.cols; ++col) {
+      const float z = depth.at<float>(row, col);
+      const Eigen::Vector3d point =
+          c.frame_from_camera * Eigen::Vector3d(z * (col - c.intrinsics.cx) / c.intrinsics.fx,
+                                                z * (row - c.intrinsics.cy) / c.intrinsics.fy, z);
+      if (z > 0.0f && point.z() < 0.01 && point.y() > -kHalfWidth - 0.16 && point.y() < -kHalfWidth)
+        depth.at<float>(row, col) = 0.0f;
+    }
+  }
+  // The right side 3 cm past the true one: the region's side 3 cm inside it.
+  const Checked r = check(stepEstimate(kNosingX, -kHalfWidth - 0.03), depth, c);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_right = -kHalfWidth + kDefaults.side_margin;
+  EXPECT_GE(rightY(r.after), safe_right);
+  EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
+}
+
+// Depth rounded to the stereo matcher's disparity steps (a tenth of a pixel at 19.2 px m:
+// 1.5 cm at 1.7 m) with no noise to dither the rounding: a line across the climb reads one
+// rounded depth, off by up to half a step, and the front still ends behind the true margin.
+TEST(FootholdDepthCheck, DepthRoundedToDisparityStepsStillTrimsToTheTrueNosing) {
+  const Camera c = camera();
+  cv::Mat depth = render(Scene(), c);
+  const double step_px = 0.1, focal_baseline = 19.2;
+  for (float& z : cv::Mat_<float>(depth)) {
+    if (z > 0.0f)
+      z = static_cast<float>(focal_baseline /
+                             (std::round(focal_baseline / (z * step_px)) * step_px));
+  }
+  for (const double overrun : {0.05, 0.06, 0.07, 0.08}) {
+    SCOPED_TRACE(overrun);
+    const Checked r = check(stepEstimate(kNosingX - overrun), depth, c);
+    ASSERT_TRUE(r.after.usable());
+    const double safe_front = kNosingX + kDefaults.front_margin;
+    EXPECT_GE(frontX(r.after), safe_front);
+    EXPECT_LE(frontX(r.after), safe_front + kMaxLag);
+  }
+}
+
 TEST(FootholdDepthCheck, WithoutUsableDepthNothingChanges) {
   const Camera c = camera();
   std::vector<Foothold> footholds;
