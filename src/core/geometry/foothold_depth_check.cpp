@@ -1,9 +1,11 @@
 #include "stairnet/geometry/foothold_depth_check.hpp"
+#include "stairnet/geometry/edge_uncertainty.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
 #include "tread_line_scan.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace stairnet {
 
@@ -33,6 +35,15 @@ constexpr double kViewProbeSpacing = 0.05;
 // A camera less than kMinViewHeight above the plane sees no tread at all (the tread above it
 // shows its riser).
 constexpr double kMinViewHeight = 0.03;
+
+// The standard deviation of normal values from their median absolute deviation; `values` is
+// reordered. 0 when empty.
+double robustSigma(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  const double middle = upperMedian(values);
+  for (double& value : values) value = std::abs(value - middle);
+  return 1.4826 * upperMedian(values);
+}
 
 // A region nothing could check is withheld, unless it is flagged for a reason already.
 void markNotSeen(Foothold& foothold) {
@@ -78,9 +89,28 @@ bool inView(const TreadPlaneSampler& sampler, const Foothold& foothold) {
   return false;
 }
 
+// Each stretch of a front or back finds its edge where the stretch's middle crosses it (the
+// median of its line turns there), so an edge turned against the region lies further in at one
+// end of each stretch. A straight line through the stretches' found edges (trim by position
+// along the edge) gives the trim at the region's two ends: the larger, or -inf with fewer than
+// two stretches that found the edge.
+double trimAtEnds(const std::vector<Eigen::Vector2d>& found, double v_start, double v_end) {
+  if (found.size() < 2) return -INFINITY;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& f : found) mean += f / static_cast<double>(found.size());
+  double vv = 0.0, vt = 0.0;
+  for (const Eigen::Vector2d& f : found) {
+    vv += (f.x() - mean.x()) * (f.x() - mean.x());
+    vt += (f.x() - mean.x()) * (f.y() - mean.y());
+  }
+  if (!(vv > 0.0)) return -INFINITY;
+  const double slope = vt / vv;
+  return mean.y() + slope * ((slope > 0.0 ? v_end : v_start) - mean.x());
+}
+
 void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
                    const FootholdParams& params, const FootholdDepthView& view, bool tracked,
-                   Foothold& foothold) {
+                   double yaw_rad, Foothold& foothold) {
   Plane plane;
   if (step.has_tread) {
     plane = step.tread_plane;
@@ -104,15 +134,17 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
 
   // The region's own pixels: their offset from the plane (the fit's bias), and whether most of
   // them see past it (the region is not over this tread at all).
-  std::vector<double> on_plane;
+  std::vector<double> on_plane, scaled;
   int farther = 0, valid = 0;
   for (double u = 0.5 * kInteriorSpacing; u < foothold.depth; u += kInteriorSpacing) {
     for (double v = 0.5 * kInteriorSpacing; v < foothold.width; v += kInteriorSpacing) {
-      double r, tolerance;
-      if (!sampler.residual(u, v, r, tolerance)) continue;
+      double r, tolerance, z;
+      if (!sampler.residual(u, v, r, tolerance, nullptr, 0.0, &z)) continue;
       ++valid;
       if (r > tolerance) ++farther;
-      if (std::abs(r) <= tolerance) on_plane.push_back(r);
+      if (std::abs(r) > tolerance) continue;
+      on_plane.push_back(r);
+      scaled.push_back(r / (z * z));
     }
   }
   if (valid > 0 && farther > static_cast<int>(on_plane.size()) && 2 * farther >= valid) {
@@ -124,6 +156,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   const bool seen =
       on_plane.size() >= kMinPlanePoints && 2 * on_plane.size() >= static_cast<std::size_t>(valid);
   const double offset = seen ? upperMedian(on_plane) : 0.0;
+  if (seen) sampler.setNoisePerSquareMetre(robustSigma(scaled));
 
   // The band of the region the depth sees on its plane: the rows across it where a stretch of
   // the line lies on the plane (a descending flight hides each tread's part behind the step
@@ -161,6 +194,11 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     const int side_points = std::max(2, static_cast<int>(band_depth / kSidePointSpacing) + 1);
     const double side_spacing = band_depth / (side_points - 1);
     const double side_start = std::min(kScanStart, 0.5 * width);
+    // A side scan finds the side where the band's middle crosses it; a direction turned by the
+    // flight's yaw uncertainty moves the side across at the region's ends, which no scan sees.
+    const double band_middle = 0.5 * (band_start + band_end);
+    const double side_margin = params.side_margin + params.sigma_k * finiteOr(yaw_rad, 0.0) *
+                                                        std::max(band_middle, depth - band_middle);
     // Where the view ends (the image border) the region stops, inset by the margin: no edge
     // there to check.
     const auto side_trim = [&](bool right_side, bool at_border) {
@@ -170,7 +208,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
             return sampler.line(band_start, v, side_spacing, 0.0, side_points, offset,
                                 right_side ? 1.0 : -1.0);
           },
-          side_start, width, params.side_margin, true);
+          side_start, width, side_margin, true);
       sides_checked = sides_checked && (scan.verified || at_border);
       return scan.trim < 0.0 ? width : scan.trim;
     };
@@ -182,6 +220,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   // one seen whose edge the depth does not show leaves the front unchecked.
   double front = 0.0;
   bool front_checked = false, front_unchecked = false;
+  std::vector<Eigen::Vector2d> front_edges, back_edges;
   const double front_width = width - right - left;
   const int front_segments =
       std::max(1, static_cast<int>(std::lround(front_width / kSegmentLength)));
@@ -195,6 +234,8 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
         band_start, depth, params.front_margin, false);
     if (scan.trim < 0.0) continue;
     front = std::max(front, scan.trim);
+    if (std::isfinite(scan.edge_trim))
+      front_edges.emplace_back(v0 + 0.5 * front_segment, scan.edge_trim);
     front_checked = front_checked || scan.verified;
     front_unchecked = front_unchecked || (scan.seen && !scan.verified);
   }
@@ -215,7 +256,11 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
         },
         std::min(kScanStart, 0.5 * depth), depth, params.back_margin, true);
     if (scan.verified && scan.trim > 0.0) back = std::max(back, scan.trim);
+    if (scan.verified && std::isfinite(scan.edge_trim))
+      back_edges.emplace_back(v0 + 0.5 * front_segment, scan.edge_trim);
   }
+  front = std::max(front, trimAtEnds(front_edges, right, right + front_width));
+  back = std::max(back, trimAtEnds(back_edges, right, right + front_width));
 
   if (front > 0.0 || back > 0.0 || right > 0.0 || left > 0.0)
     rebuildRegion(foothold, front, back, right, left, params);
@@ -228,9 +273,12 @@ void checkEach(const StairEstimate& estimate, const FootholdParams& params,
                const FootholdDepthView& view, bool tracked, std::vector<Foothold>& footholds) {
   if (!view.usable()) return;
   const std::size_t count = std::min(footholds.size(), estimate.steps.size());
+  std::vector<EdgeUncertainty> sigmas;
+  edgeUncertainties(estimate, sigmas);
   for (std::size_t i = 0; i < count; ++i) {
     if (!footholds[i].has_region) continue;
-    checkFoothold(estimate, estimate.steps[i], params, view, tracked, footholds[i]);
+    checkFoothold(estimate, estimate.steps[i], params, view, tracked, sigmas[i].yaw_rad,
+                  footholds[i]);
   }
 }
 
