@@ -32,13 +32,18 @@ constexpr double kFootprintProbe = 0.01;
 // The largest bias of a mean of depths rounded to the disparity step q at depth z, with
 // Gaussian noise sigma_per_m2 * z^2 before the rounding: the rounding error is a sawtooth of
 // amplitude q / 2, whose first harmonic (amplitude q / pi) the noise damps by
-// exp(-2 pi^2 sigma^2 / q^2). The measured spread holds the rounding's own (q^2 / 12).
-double roundingBias(double z, double sigma_per_m2) {
+// exp(-2 pi^2 sigma^2 / q^2). The measured spread holds the rounding's own (q^2 / 12). Points
+// whose true depths spread evenly over `span` metres sample the sawtooth at every phase n =
+// span / q times over, which damps the harmonic by sin(pi n) / (pi n), here its envelope.
+double roundingBias(double z, double sigma_per_m2, double span) {
   const double q = z * z * kDisparityStep / kFocalBaseline;
   if (!(q > 0.0)) return 0.0;
   const double spread = sigma_per_m2 * z * z;
   const double variance = std::max(0.0, spread * spread - q * q / 12.0);
-  return std::min(0.5 * q, q / M_PI * std::exp(-2.0 * M_PI * M_PI * variance / (q * q)));
+  const double phases = std::max(0.0, span) / q;
+  const double averaging = std::min(1.0, 1.0 / (M_PI * phases));
+  return std::min(0.5 * q,
+                  averaging * q / M_PI * std::exp(-2.0 * M_PI * M_PI * variance / (q * q)));
 }
 
 }  // namespace
@@ -107,11 +112,14 @@ LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, in
   shifts_.clear();
   const bool along_u = std::abs(du) > std::abs(dv);
   double tolerance_sum = 0.0;
+  double nearest = INFINITY, farthest = 0.0;
   for (int i = 0; i < count; ++i) {
-    double r, tolerance;
+    double r, tolerance, plane_z;
     Eigen::Vector2d seen;
     const double point_u = u + i * du, point_v = v + i * dv;
-    if (!residual(point_u, point_v, r, tolerance, &seen, offset)) continue;
+    if (!residual(point_u, point_v, r, tolerance, &seen, offset, &plane_z)) continue;
+    nearest = std::min(nearest, plane_z);
+    farthest = std::max(farthest, plane_z);
     residuals_.push_back(r - offset);
     shifts_.push_back(inward_sign * (along_u ? seen.y() - point_v : seen.x() - point_u));
     tolerance_sum += tolerance;
@@ -143,7 +151,8 @@ LineVerdict TreadPlaneSampler::line(double u, double v, double du, double dv, in
     const double across = std::abs(climb_.dot(mid - camera_));
     const double z = (camera_from_frame_ * mid).z();
     if (across > 0.0) verdict.growth = z / across;
-    verdict.rounding = roundingBias(z, noise_per_m2_);
+    // The line's own pixels span the depths nearest..farthest: the rounding's phases they cover.
+    verdict.rounding = roundingBias(z, noise_per_m2_, farthest - nearest);
   }
   return verdict;
 }

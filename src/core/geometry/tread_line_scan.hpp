@@ -58,9 +58,10 @@ struct LineVerdict {
   // ray past the edge meets the riser or wall through it, z / (distance to it across the line).
   double growth = 0.0;
   // How far the stereo matcher's disparity rounding may bias the line's residual: every pixel of
-  // a line across the climb lies at about one depth, so the rounding does not average out over
-  // the line (up to half a step, 2.9 cm at 3 m) unless the noise dithers it. A residual grown
-  // that much more may still read under the threshold.
+  // a line across the climb may lie at about one depth, so the rounding does not average out
+  // over the line (up to half a step, 2.9 cm at 3 m) unless the noise dithers it or the line's
+  // depths span several steps (a camera turned against the flight). A residual grown that much
+  // more may still read under the threshold.
   double rounding = 0.0;
   // How far inside the line's position (towards the region's middle, by line()'s inward_sign)
   // its pixels see the plane, the median: a pixel's ray meets the plane up to half a pixel off

@@ -459,26 +459,48 @@ TEST(FootholdDepthCheck, ASideBehindADepthHoleIsTakenWhereTheHoleBegins) {
   EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
 }
 
-// Depth rounded to the stereo matcher's disparity steps (a tenth of a pixel at 19.2 px m:
-// 1.5 cm at 1.7 m) with no noise to dither the rounding: a line across the climb reads one
-// rounded depth, off by up to half a step, and the front still ends behind the true margin.
-TEST(FootholdDepthCheck, DepthRoundedToDisparityStepsStillTrimsToTheTrueNosing) {
-  const Camera c = camera();
-  cv::Mat depth = render(Scene(), c);
-  const double step_px = 0.1, focal_baseline = 19.2;
+// `depth` (metres) as a stereo matcher rounds it: to disparity steps of step_px at 19.2 px m.
+cv::Mat roundedToDisparitySteps(cv::Mat depth, double step_px) {
+  const double focal_baseline = 19.2;
   for (float& z : cv::Mat_<float>(depth)) {
     if (z > 0.0f)
       z = static_cast<float>(focal_baseline /
                              (std::round(focal_baseline / (z * step_px)) * step_px));
   }
+  return depth;
+}
+
+// Regions overrunning the nosing by 5-8 cm end between the true margin and max_lag behind it.
+void expectFrontsTrimmedWithin(const cv::Mat& depth, const Camera& c, double max_lag) {
   for (const double overrun : {0.05, 0.06, 0.07, 0.08}) {
     SCOPED_TRACE(overrun);
     const Checked r = check(stepEstimate(kNosingX - overrun), depth, c);
     ASSERT_TRUE(r.after.usable());
     const double safe_front = kNosingX + kDefaults.front_margin;
     EXPECT_GE(frontX(r.after), safe_front);
-    EXPECT_LE(frontX(r.after), safe_front + kMaxLag);
+    EXPECT_LE(frontX(r.after), safe_front + max_lag);
   }
+}
+
+// Depth rounded to the stereo matcher's disparity steps (a tenth of a pixel at 19.2 px m:
+// 1.5 cm at 1.7 m) with no noise to dither the rounding: a line across the climb reads one
+// rounded depth, off by up to half a step, and the front still ends behind the true margin.
+TEST(FootholdDepthCheck, DepthRoundedToDisparityStepsStillTrimsToTheTrueNosing) {
+  const Camera c = camera();
+  expectFrontsTrimmedWithin(roundedToDisparitySteps(render(Scene(), c), 0.1), c, kMaxLag);
+}
+
+// The same rounding (1/8 pixel steps, 1.2 cm at 1.35 m) seen by a camera turned 5 degrees to
+// the left: along a 0.3 m stretch across the climb the depth grows by 2.3 cm, about two steps,
+// so the line's pixels take the rounding at every phase and its median leans on no one rounded
+// value. The front lands within a line step and the threshold's lag (8 mm) of the true margin;
+// adding the bias a line at one depth could carry (q / pi, 4 mm) would put it past that.
+TEST(FootholdDepthCheck, RoundingAveragedAlongATurnedLineAddsNoBias) {
+  Camera c = camera();
+  c.frame_from_camera.linear() =
+      Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      c.frame_from_camera.linear();
+  expectFrontsTrimmedWithin(roundedToDisparitySteps(render(Scene(), c), 0.125), c, 0.008);
 }
 
 TEST(FootholdDepthCheck, WithoutUsableDepthNothingChanges) {
