@@ -10,6 +10,7 @@
 #include "stairnet/camera_intrinsics.hpp"
 #include "stairnet/geometry/depth_chord_row.hpp"
 #include "stairnet/geometry/depth_chords.hpp"
+#include "stairnet/geometry/sparse_depth_fill.hpp"
 #include "stairnet/geometry/wall_vote_filter.hpp"
 
 namespace stairnet {
@@ -49,6 +50,8 @@ struct DepthSurfaceParams {
   float min_vote = 0.6f;
   // Vertical surfaces taller than a step are walls, not risers (WallVoteFilter).
   WallVoteFilterParams walls;
+  // The chords are cast on the depth with its specks' holes filled (dark and shiny surfaces).
+  SparseDepthFillParams sparse_fill;
 };
 
 // Labels each pixel of an aligned depth image tread-like (horizontal), riser-like (vertical and
@@ -58,10 +61,11 @@ struct DepthSurfaceParams {
 class DepthSurfaceClassifier {
  public:
   explicit DepthSurfaceClassifier(DepthSurfaceParams params = {})
-      : params_(params), wall_filter_(params.walls) {}
+      : params_(params), wall_filter_(params.walls), sparse_filler_(params.sparse_fill) {}
   void setParams(const DepthSurfaceParams& params) {
     params_ = params;
     wall_filter_.setParams(params.walls);
+    sparse_filler_ = SparseDepthFiller(params.sparse_fill);
   }
   const DepthSurfaceParams& params() const { return params_; }
 
@@ -77,6 +81,10 @@ class DepthSurfaceClassifier {
   // The last call's pixel counts per class.
   int treadPixels() const { return tread_pixels_; }
   int riserPixels() const { return riser_pixels_; }
+  // The depth the last call labelled: its input, or a copy with the specks' holes filled
+  // (SparseDepthFiller). Valid until the next call and while the input lives; the labels' clouds
+  // take their points from it.
+  const cv::Mat& labelledDepth() const { return labelled_depth_; }
 
  private:
   template <typename DepthT>
@@ -96,6 +104,9 @@ class DepthSurfaceClassifier {
   DepthChordRow chord_row_;                    // one cell row's chords and their verdicts
   std::vector<int> chord_offsets_;             // one cell row's chord lengths (pixels)
   WallVoteFilter wall_filter_;
+  SparseDepthFiller sparse_filler_;
+  cv::Mat filled_depth_;    // the depth with its specks' holes filled, where there were any
+  cv::Mat labelled_depth_;  // a header of the input or of filled_depth_
   std::string failure_;
   int tread_pixels_ = 0;
   int riser_pixels_ = 0;

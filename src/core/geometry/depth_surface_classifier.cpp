@@ -147,6 +147,7 @@ bool DepthSurfaceClassifier::fail(const char* reason, cv::Mat& labels) {
 bool DepthSurfaceClassifier::classify(const cv::Mat& depth, const PinholeIntrinsics& intrinsics,
                                       const Eigen::Vector3d& up_camera, cv::Mat& labels) {
   failure_.clear();
+  labelled_depth_ = depth;
   tread_pixels_ = 0;
   riser_pixels_ = 0;
   labels.create(std::max(depth.rows, 0), std::max(depth.cols, 0), CV_8UC1);
@@ -161,18 +162,21 @@ bool DepthSurfaceClassifier::classify(const cv::Mat& depth, const PinholeIntrins
   resetVoteGrids(depth.size(), gridShift(params_.grid), votes_, decided_);
   points_.create(votes_.size(), CV_32FC3);  // vote() writes every cell
   normals_.create(votes_.size(), CV_32FC3);
-  const int with_depth = depth.type() == CV_16UC1 ? vote<std::uint16_t>(depth, intrinsics, up)
-                                                  : vote<float>(depth, intrinsics, up);
+  // Chords and labels on the depth with its specks' holes filled.
+  const cv::Mat& sampled = sparse_filler_.fill(depth, filled_depth_) > 0 ? filled_depth_ : depth;
+  const int with_depth = depth.type() == CV_16UC1 ? vote<std::uint16_t>(sampled, intrinsics, up)
+                                                  : vote<float>(sampled, intrinsics, up);
   if (with_depth == 0) return fail("depth has no valid pixels", labels);
 
   wall_filter_.apply(votes_, points_, normals_, 1 << gridShift(params_.grid), intrinsics.fy, up);
   // Per cell, the class its points go to (decided once per cell, not per point).
   poolChordVotes(votes_, decided_, cv::Size(params_.window_cells_wide, params_.window_cells_high),
                  params_.min_decided, params_.min_vote, verdict_);
+  labelled_depth_ = sampled;
   if (depth.type() == CV_16UC1) {
-    spread<std::uint16_t>(depth, labels);
+    spread<std::uint16_t>(sampled, labels);
   } else {
-    spread<float>(depth, labels);
+    spread<float>(sampled, labels);
   }
   return true;
 }

@@ -138,8 +138,9 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
     depth_problem_ = classifier_.failureReason();
     return false;
   }
-  depth_cloud_builder_.build(depth_labels_, *observation.depth, observation.intrinsics, cv::Mat(),
-                             ColorOrder::kBGR, depth_clouds_);
+  // The points of the depth the labels were given on: speckled surfaces filled.
+  depth_cloud_builder_.build(depth_labels_, classifier_.labelledDepth(), observation.intrinsics,
+                             cv::Mat(), ColorOrder::kBGR, depth_clouds_);
   StairObservation from_depth = observation;
   from_depth.clouds = &depth_clouds_;
   from_depth.risers_labelled = !depth_clouds_.riser.empty();

@@ -84,5 +84,20 @@ TEST(DepthStepCount, LevelBandsAddTheLowTreadsOfADescendingFlight) {
   EXPECT_NEAR(c.estimate.mean_run, c.true_run, 0.01);
 }
 
+TEST(DepthStepCount, DarkFlightsCountFromTheirFilledSpecks) {
+  // A dark flight keeps depth in about one pixel of six or seven: too few for the classifier's
+  // chords, which found no step of the ascending flight at 2.43 m (scene 42) and one short of
+  // the descending one at 0.84 m (scene 145). With the specks' holes filled (SparseDepthFiller)
+  // every visible step counts, its rise right.
+  for (const int index : {42, 145}) {
+    const DepthCount c = countFromDepth(index);
+    ASSERT_TRUE(c.estimate.detected) << "scene " << index;
+    EXPECT_EQ(c.estimate.direction,
+              c.ascending ? StairDirection::kAscending : StairDirection::kDescending);
+    EXPECT_EQ(c.estimate.step_count, c.visible) << "scene " << index;
+    EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.01) << "scene " << index;
+  }
+}
+
 }  // namespace
 }  // namespace stairnet
