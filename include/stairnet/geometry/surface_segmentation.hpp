@@ -143,13 +143,18 @@ class SurfaceSegmenter {
   void splitAndFit(const SurfacePoints& points, SurfaceClass surface, const Eigen::Vector3d& up,
                    const SegmentationParams& params, const Eigen::Vector3d* split_axis, int begin,
                    int count, int depth, std::vector<SurfaceFragment>& fragments);
+  // fitter_'s plane of order_[begin, begin + count) under `prior`; dominantNormal's own fit of
+  // that component where it made one (the slice is not reordered before resplit cuts it).
+  PlaneFitResult fitSlice(const SurfacePoints& points, int begin, int count,
+                          const NormalPrior& prior);
 
   // A stretch of consecutive grid cells of one row: sorted_[begin, begin + count).
   struct Run {
     int row, first_col, last_col, begin, count;
   };
-  std::vector<int> cell_;    // (row << 15) | column per point, on the cloud's grid
-  std::vector<int> sorted_;  // point indices in raster order
+  std::vector<int> cell_;         // (row << 15) | column per point, on the cloud's grid
+  std::vector<int> sorted_;       // point indices in raster order
+  std::vector<int> sorted_cell_;  // their cells, where the cloud was not in raster order
   std::vector<Run> runs_;
   std::vector<int> row_first_run_;  // first run of each grid row, -1 = none
   std::vector<int> parent_;         // per run
@@ -161,6 +166,13 @@ class SurfaceSegmenter {
   std::vector<double> histogram_;
   std::vector<float> side_coordinates_[2];
   const std::vector<ImageLine>* split_lines_ = nullptr;  // during segment() / resplit()
+  // dominantNormal's fits, until the next resplit() or labelComponents().
+  struct SliceFit {
+    int begin, count;
+    NormalPrior prior;
+    PlaneFitResult fit;
+  };
+  std::vector<SliceFit> component_fits_;
   RobustPlaneFitter fitter_;
 };
 

@@ -26,6 +26,50 @@ void twoQuantiles(std::vector<float>& values, double low_fraction, double high_f
   low = *low_it;
 }
 
+// Puts the values of ranks r1 < r2 and of the mirrored ranks n-1-r2 < n-1-r1 in place, as
+// nth_element would, selecting among the tails only: a sample's quantiles bound the tails, one
+// partition moves the values beyond the bounds to the ends, and the selections run on those few
+// percent. Every value is compared exactly, so the ranks' values are the same. False (values
+// only permuted) when the sample's bounds hold too few values: the caller selects on all.
+bool selectTails(std::vector<float>& values, std::size_t r1, std::size_t r2) {
+  constexpr std::size_t kMinValues = 512;
+  constexpr std::size_t kSample = 128;
+  const std::size_t n = values.size();
+  if (n < kMinValues) return false;
+  // The bounds' sample rank: the tail's expected share of the sample plus three of its sigmas.
+  const double share = static_cast<double>(r2 + 1) / static_cast<double>(n);
+  const double expected = share * kSample;
+  const auto bound_rank =
+      static_cast<std::size_t>(expected + 3.0 * std::sqrt(expected * (1.0 - share)) + 1.0);
+  if (bound_rank >= kSample / 2) return false;
+  float sample[kSample];
+  for (std::size_t i = 0; i < kSample; ++i) sample[i] = values[i * n / kSample];
+  std::nth_element(sample, sample + bound_rank, sample + kSample);
+  const float low_bound = sample[bound_rank];
+  std::nth_element(sample + bound_rank + 1, sample + (kSample - 1 - bound_rank), sample + kSample);
+  const float high_bound = sample[kSample - 1 - bound_rank];
+  if (!(low_bound < high_bound)) return false;
+  // [0, low_end) <= low_bound < [low_end, high_begin) < high_bound <= [high_begin, n).
+  const auto low_end =
+      std::partition(values.begin(), values.end(), [low_bound](float v) { return v <= low_bound; });
+  const auto high_begin =
+      std::partition(low_end, values.end(), [high_bound](float v) { return !(v >= high_bound); });
+  const auto low_count = static_cast<std::size_t>(low_end - values.begin());
+  const auto high_count = static_cast<std::size_t>(values.end() - high_begin);
+  // The ranks up to r2 lie among the values <= low_bound when more than r2 are (the mirrored
+  // ones likewise). NaN, on neither side of a bound, stays in the middle.
+  if (low_count <= r2 || high_count <= r2) return false;
+  const auto at = [&](std::size_t rank) {
+    return values.begin() + static_cast<std::ptrdiff_t>(rank);
+  };
+  const std::size_t u1 = n - 1 - r1, u2 = n - 1 - r2;
+  std::nth_element(values.begin(), at(r2), low_end);
+  std::nth_element(values.begin(), at(r1), at(r2));
+  std::nth_element(high_begin, at(u2), values.end());
+  std::nth_element(at(u2 + 1), at(u1), values.end());
+  return true;
+}
+
 }  // namespace
 
 EdgeEstimate lowerEdge(std::vector<float>& values, double low_fraction, double high_fraction) {
@@ -67,11 +111,13 @@ void bothEdges(std::vector<float>& values, EdgeEstimate& lower, EdgeEstimate& up
   const std::size_t u1 = n - 1 - r1;  // mirrored ranks from the top
   const std::size_t u2 = n - 1 - r2;
   if (!(r2 < u2)) return;
-  // Partition into [0, r2) <= v[r2] <= ... <= v[u2] <= (u2, n).
-  std::nth_element(values.begin(), at(r2), values.end());
-  std::nth_element(at(r2 + 1), at(u2), values.end());
-  std::nth_element(values.begin(), at(r1), at(r2));
-  std::nth_element(at(u2 + 1), at(u1), values.end());
+  if (!selectTails(values, r1, r2)) {
+    // Partition into [0, r2) <= v[r2] <= ... <= v[u2] <= (u2, n).
+    std::nth_element(values.begin(), at(r2), values.end());
+    std::nth_element(at(r2 + 1), at(u2), values.end());
+    std::nth_element(values.begin(), at(r1), at(r2));
+    std::nth_element(at(u2 + 1), at(u1), values.end());
+  }
   const double low_a = values[r1], low_b = values[r2];
   const double high_a = values[u1], high_b = values[u2];
   const double gap = static_cast<double>(r2 - r1);
