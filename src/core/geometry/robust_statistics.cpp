@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace stairnet {
@@ -42,8 +43,14 @@ bool selectTails(std::vector<float>& values, std::size_t r1, std::size_t r2) {
   const auto bound_rank =
       static_cast<std::size_t>(expected + 3.0 * std::sqrt(expected * (1.0 - share)) + 1.0);
   if (bound_rank >= kSample / 2) return false;
+  // Positions spread by the golden ratio (a Weyl sequence), not evenly: values in image order
+  // repeat with every row, and an even spacing can meet the same column each time.
   float sample[kSample];
-  for (std::size_t i = 0; i < kSample; ++i) sample[i] = values[i * n / kSample];
+  std::uint64_t weyl = 0;
+  for (std::size_t i = 0; i < kSample; ++i) {
+    weyl += 0x9E3779B97F4A7C15ull;
+    sample[i] = values[static_cast<std::size_t>(((weyl >> 32) * n) >> 32)];
+  }
   std::nth_element(sample, sample + bound_rank, sample + kSample);
   const float low_bound = sample[bound_rank];
   std::nth_element(sample + bound_rank + 1, sample + (kSample - 1 - bound_rank), sample + kSample);

@@ -90,6 +90,13 @@ TEST(RobustStatistics, BothEdgesSelectExactlyTheSortedRanks) {
   for (int i = 0; i < 800; ++i) cases[2].push_back(i < 790 ? 1.0f + 1e-4f * uniform(rng) : 1e4f);
   cases[3].assign(64, 2.5f);
   for (int i = 0; i < 9; ++i) cases[3][static_cast<std::size_t>(i * 7)] = -1.0f * i;
+  // Large enough for the selection among the tails: image-ordered rows (a period of 31 values)
+  // with a slope, and a descending run with a lone outlier at each end.
+  cases.resize(6);
+  for (int i = 0; i < 4000; ++i) cases[4].push_back(0.01f * (i % 31) + 1e-5f * (i / 31));
+  for (int i = 0; i < 2000; ++i) cases[5].push_back(-0.5f * i);
+  cases[5].front() = 1e6f;
+  cases[5].back() = -1e6f;
   for (const std::vector<float>& values : cases) {
     EdgeEstimate expected_lower, expected_upper, lower, upper;
     sortedEdges(values, expected_lower, expected_upper);
