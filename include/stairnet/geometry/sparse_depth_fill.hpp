@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -42,14 +44,13 @@ class SparseDepthFiller {
   bool markSpeckledCells(int cell_rows, int cell_cols, int image_rows, int image_cols);
 
   SparseDepthFillParams params_;
-  std::vector<int> cell_counts_;         // pixels with depth per 4 x 4 cell
-  std::vector<unsigned char> speckled_;  // per cell: its holes are filled
-  cv::Mat values_;                       // a band of rows: depth (image unit), 0 without
-  cv::Mat valid_;                        // the band: 1 with depth, 0 without
-  cv::Mat value_sums_;                   // the band's window sums
-  cv::Mat valid_counts_;
-  cv::Mat squares_;  // the band: depth squared
-  cv::Mat square_sums_;
+  std::vector<int> cell_counts_;               // pixels with depth per 4 x 4 cell
+  std::vector<unsigned char> speckled_;        // per cell: its holes are filled
+  std::vector<int> padded_counts_;             // cell_counts_ with a border of empty cells
+  std::vector<int> row_sums_;                  // a padded grid's sums of three cells along rows
+  std::vector<int> block_counts_;              // per cell: pixels with depth in its 3 x 3 block
+  std::vector<std::uint16_t> column_counts_;   // per column: pixels with depth in a band of 4 rows
+  std::vector<std::pair<int, double>> fills_;  // pixel index (row * cols + col), its depth
 };
 
 }  // namespace stairnet
