@@ -45,6 +45,23 @@ bool noLevelTread(const StairEstimate& estimate) {
          std::none_of(estimate.steps.begin(), estimate.steps.end(), levelTread);
 }
 
+// Of the surfaces whose free fit is defined, none is level (a tread) or vertical (a riser): a
+// ramp's bands whatever class the masks gave them, in a flight of any length.
+bool noUprightSurface(const StairEstimate& estimate, const StairModelParams& params) {
+  bool measured = false;
+  for (const StairStepEstimate& step : estimate.steps) {
+    if (step.has_tread && std::isfinite(step.tread_tilt_deg)) {
+      if (step.tread_tilt_deg <= kMaxLevelTreadTiltDeg) return false;
+      measured = true;
+    }
+    if (step.has_riser && std::isfinite(step.riser_tilt_deg)) {
+      if (step.riser_tilt_deg <= params.max_riser_tilt_deg) return false;
+      measured = true;
+    }
+  }
+  return measured;
+}
+
 }  // namespace
 
 Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
@@ -55,6 +72,7 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
     if (!step.has_riser || !step.has_tread || !riseWithin(step.rise, params)) {
       return Implausibility::kIncompleteSingleStep;
     }
+    if (!levelTread(step)) return Implausibility::kSingleStepTreadNotLevel;
   }
   const bool ascending = estimate.direction == StairDirection::kAscending;
   const bool descending = estimate.direction == StairDirection::kDescending;
@@ -84,8 +102,15 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
       return Implausibility::kRiserFacingDownstairsView;
     }
   }
+  if (short_flight &&
+      std::any_of(estimate.steps.begin(), estimate.steps.end(), [&](const StairStepEstimate& step) {
+        return std::isfinite(step.width) && step.width < params.min_step_width;
+      })) {
+    return Implausibility::kNarrowStep;
+  }
   if (tiltedLanding(estimate)) return Implausibility::kTiltedLanding;
   if (noLevelTread(estimate)) return Implausibility::kNoLevelTread;
+  if (noUprightSurface(estimate, params)) return Implausibility::kNoUprightSurface;
   return Implausibility::kNone;
 }
 
@@ -105,6 +130,12 @@ const char* implausibilityName(Implausibility implausibility) {
       return "landing of a descent not level";
     case Implausibility::kNoLevelTread:
       return "no level tread";
+    case Implausibility::kSingleStepTreadNotLevel:
+      return "single step without a level tread";
+    case Implausibility::kNarrowStep:
+      return "step narrower than a stair";
+    case Implausibility::kNoUprightSurface:
+      return "no level tread or vertical riser";
     case Implausibility::kNone:
       break;
   }

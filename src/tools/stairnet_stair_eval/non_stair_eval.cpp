@@ -58,6 +58,19 @@ void printEstimate(const char* what, int index, const char* kind, std::size_t so
               surfaceSourceName(kEvaluatedSources[source]), describeSteps(estimate).c_str());
 }
 
+// The camera and the boxes of a scene with a false stair (stair frame), to tell with --verbose
+// which piece the stair came from.
+void printSceneLayout(const synth::SceneParameters& parameters) {
+  const synth::CameraPlacement& camera = parameters.camera;
+  std::printf("  camera: height %.2f pitch %.1f yaw %.1f at x %.2f y %.2f\n", camera.height,
+              camera.pitch_deg, camera.yaw_deg, -camera.distance, camera.lateral);
+  for (const synth::BoxSpec& box : parameters.distractors.furniture) {
+    std::printf("  box at x %.2f y %.2f, %.2f x %.2f x %.2f high, yaw %.0f deg\n",
+                box.bottom_center.x(), box.bottom_center.y(), box.size.x(), box.size.y(),
+                box.size.z(), box.yaw_deg);
+  }
+}
+
 }  // namespace
 
 std::string describeSteps(const StairEstimate& estimate) {
@@ -121,6 +134,7 @@ NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_co
                    if (verbose && false_stair) {
                      printEstimate("false stair", i, synth::sceneKindName(parameters.kind), s,
                                    estimate);
+                     printSceneLayout(parameters);
                    }
                    results.false_drop_offs[s] += estimate.detected && estimate.drop_off;
                  });

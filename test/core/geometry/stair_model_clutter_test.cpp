@@ -254,5 +254,37 @@ TEST(StairModel, ABoxHidingMostOfARisersFootDoesNotRaiseIt) {
   EXPECT_EQ(first_risers, 1);
 }
 
+// A curb whose riser's lower part a box 0.6 m in front of it hides (its front face 0.36 m
+// tall): the riser's mask ends at the box's edge, a "rise" of about 10 cm. The depth at the
+// foot, in front of the riser, is the box's, far nearer than the floor there: the rise is not
+// measured and a single step without one is no stair.
+TEST(StairModel, ARiserWhoseFootIsHiddenMeasuresNoRise) {
+  Scenario s = ascendingFront(1.5, 0.8);
+  s.stair.steps = 1;
+  s.with_depth_image = true;
+  const Result curb = run(s);
+  ASSERT_TRUE(curb.estimate.detected);
+  EXPECT_EQ(curb.estimate.step_count, 1);
+  EXPECT_NEAR(curb.estimate.steps.front().rise, s.stair.rise, 0.005);
+
+  s.box_x = -0.6;
+  s.box_y0 = -0.8;
+  s.box_y1 = 0.8;
+  s.box_z1 = 0.19;
+  Scenario without_depth = s;
+  without_depth.with_depth_image = false;
+  const Result cut = run(without_depth);
+  ASSERT_TRUE(cut.estimate.detected);
+  EXPECT_LT(cut.estimate.steps.front().rise, s.stair.rise - 0.04);
+  EXPECT_FALSE(run(s).estimate.detected);
+
+  // A flight behind the same box keeps its steps: the others measure the rise.
+  s.stair.steps = 4;
+  const Result flight = run(s);
+  ASSERT_TRUE(flight.estimate.detected);
+  EXPECT_EQ(flight.estimate.step_count, 4);
+  EXPECT_NEAR(flight.estimate.mean_rise, s.stair.rise, 0.005);
+}
+
 }  // namespace
 }  // namespace stairnet

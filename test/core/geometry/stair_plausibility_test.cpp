@@ -159,6 +159,65 @@ TEST(StairPlausibility, ShortFlightNeedsALevelTread) {
   EXPECT_EQ(findImplausibility(longer, params), Implausibility::kNone);
 }
 
+// The same step with its width measured (both sides in view).
+StairStepEstimate withWidth(StairStepEstimate s, double width) {
+  s.width = width;
+  return s;
+}
+
+TEST(StairPlausibility, BoxesOfTwoHeightsSideBySideAreRefused) {
+  const StairModelParams params;
+  // A 0.25 m box beside a 0.45 m one, each 0.4 m wide: two "steps" of plausible rise and run
+  // whose sides are both in view.
+  const StairEstimate boxes =
+      stairOf(kUp, {withWidth(step(0.25, 0.30, true, true, 0.2, 0.25), 0.40),
+                    withWidth(step(0.20, NAN, true, false, 0.1, NAN), 0.38)});
+  EXPECT_EQ(findImplausibility(boxes, params), Implausibility::kNarrowStep);
+  // A real two-step stair 0.9 m wide passes; so does one whose side runs out of view.
+  StairEstimate stair = boxes;
+  for (StairStepEstimate& s : stair.steps) s.width = 0.9;
+  EXPECT_EQ(findImplausibility(stair, params), Implausibility::kNone);
+  stair.steps[0].width = NAN;
+  EXPECT_EQ(findImplausibility(stair, params), Implausibility::kNone);
+  // In a flight of four a narrow far step is a fragment of its tread's mask.
+  StairEstimate longer = boxes;
+  for (int i = 0; i < 2; ++i) {
+    longer.steps.push_back(withWidth(step(0.20, 0.30, true, true, 0.2, 0.20), 0.9));
+  }
+  EXPECT_EQ(findImplausibility(longer, params), Implausibility::kNone);
+}
+
+TEST(StairPlausibility, CurbNeedsALevelTread) {
+  const StairModelParams params;
+  const StairEstimate curb = stairOf(kUp, {step(0.15, NAN, true, true, 0.3, 0.15)});
+  EXPECT_EQ(findImplausibility(curb, params), Implausibility::kNone);
+  // A door jamb's foot: a riser and a "tread" whose fit is no plane (a sliver).
+  StairEstimate jamb = curb;
+  jamb.steps[0].tread_tilt_deg = NAN;
+  EXPECT_EQ(findImplausibility(jamb, params), Implausibility::kSingleStepTreadNotLevel);
+  StairEstimate sloped = curb;
+  sloped.steps[0].tread_tilt_deg = kMaxLevelTreadTiltDeg + 0.5;
+  EXPECT_EQ(findImplausibility(sloped, params), Implausibility::kSingleStepTreadNotLevel);
+}
+
+TEST(StairPlausibility, RampBandsOfAnyClassAreRefused) {
+  const StairModelParams params;
+  // A ramp cut into five bands, three of them labelled riser: their fits 83-87 degrees off
+  // vertical, the treads' fits undefined.
+  std::vector<StairStepEstimate> steps;
+  for (int i = 0; i < 5; ++i) {
+    StairStepEstimate s = step(0.1, 0.4, i < 2, i >= 2, NAN, 0.14);
+    if (i >= 2) s.riser_tilt_deg = 83.0 + i;
+    steps.push_back(s);
+  }
+  const StairEstimate ramp = stairOf(kUp, steps);
+  EXPECT_EQ(findImplausibility(ramp, params), Implausibility::kNoUprightSurface);
+  // One riser within max_riser_tilt_deg of vertical: a flight whose far surfaces fit badly.
+  StairEstimate flight = ramp;
+  flight.steps[2].riser_tilt_deg = params.max_riser_tilt_deg - 1.0;
+  EXPECT_EQ(findImplausibility(flight, params), Implausibility::kNone);
+}
+
 TEST(StairPlausibility, NoStairIsNothingToRefuse) {
   EXPECT_EQ(findImplausibility(StairEstimate(), StairModelParams()), Implausibility::kNone);
   EXPECT_STREQ(implausibilityName(Implausibility::kNone), "plausible");

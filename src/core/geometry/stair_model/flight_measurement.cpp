@@ -16,7 +16,7 @@ struct Spacing {
 
 // Rise of a step from its riser alone (riser bottom to tread), when its bottom edge is real.
 double riserRise(const StepBuild& step, const MeasuredSurfaces& surfaces, double& stddev) {
-  if (step.riser < 0 || !step.height_measured) return kNotEstimated;
+  if (step.riser < 0 || !step.height_measured || !step.riser_foot_seen) return kNotEstimated;
   const Surface& riser = surfaces.risers[static_cast<std::size_t>(step.riser)];
   if (!riser.low_edge.real()) return kNotEstimated;
   stddev = std::hypot(riser.low_edge.stddev, step.height_stddev);
@@ -242,7 +242,7 @@ void measureFlight(const StairModelParams& params, const Axes& axes, int sign, d
   const bool plausible_single =
       n == 1 && std::isfinite(rise0) && rise0 >= params.min_rise - kLimitSlack &&
       rise0 <= params.max_rise + kLimitSlack &&
-      !(std::isfinite(flight[0].width) && flight[0].width < params.min_single_step_width);
+      !(std::isfinite(flight[0].width) && flight[0].width < params.min_step_width);
   if (n < 2 && !plausible_single) {
     estimate.clear();
     estimate.gravity_aligned = gravity_aligned;

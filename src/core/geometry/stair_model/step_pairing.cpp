@@ -4,8 +4,7 @@
 #include <cmath>
 #include <tuple>
 
-#include "stairnet/depth_pixel.hpp"
-#include "stairnet/geometry/depth_tolerance.hpp"
+#include "level_probe.hpp"
 
 namespace stairnet {
 namespace stair_passes {
@@ -18,13 +17,16 @@ constexpr double kCutRiserTolerance = 0.01;
 // The floor test of a tread seen without a riser: depth samples across its width this far
 // (metres) in front of its front edge, on its plane within planeTolerance; the plane goes on
 // when this share of them lies on it.
-constexpr int kFrontSamples = 15;
 constexpr double kFrontProbe = 0.06;
 constexpr double kFrontContinuesShare = 0.7;
-// The probe reaches at least this many times the plane tolerance in front; a sample without
-// depth reads the nearest valid pixel up to this many columns either side.
-constexpr double kFrontProbePerTolerance = 2.5;
-constexpr int kFrontProbeColumns = 2;
+// The foot test of a riser: the floor it stands on, this far (metres) in front of its bottom
+// edge; not seen where this share of the samples with depth lies off that floor (nearer: hidden;
+// farther: the riser hangs above the floor, as a table's apron).
+constexpr double kFootProbe = 0.06;
+constexpr double kFootOffShare = 0.7;
+// Where the bottom edge is off the floor by up to this much (metres), the floor's depth still
+// does not count as nearer (at a grazing view a centimetre of height is many of range).
+constexpr double kFootHeightError = 0.04;
 
 // Which riser each tread pairs with, and which risers are taken.
 struct Pairing {
@@ -142,47 +144,35 @@ NosingOffsets nosingOffsets(const MeasuredSurfaces& surfaces, const Pairing& pai
 // reach the riser or the step below, farther away.
 bool surfaceGoesOnPastFront(const StairObservation& observation, const Surface& tread,
                             const Axes& axes) {
-  const cv::Mat* depth = observation.depth;
-  if (depth == nullptr || depth->empty() || !tread.low_edge.real()) return false;
-  const PinholeIntrinsics& k = observation.intrinsics;
-  const Eigen::Isometry3d camera_from_target = observation.target_from_camera.inverse();
+  if (observation.depth == nullptr || observation.depth->empty() || !tread.low_edge.real()) {
+    return false;
+  }
   double y_low = 0.0, y_high = 0.0;
   lateralRange(tread, y_low, y_high);
-  int valid = 0, on_plane = 0, outside = 0;
-  for (int s = 0; s < kFrontSamples; ++s) {
-    const double y = y_low + (s + 0.5) / kFrontSamples * (y_high - y_low);
-    // The probe must lie farther in front than the depth noise reaches: at a real nosing its
-    // ray meets the riser below about that much behind the plane's extension.
-    const Eigen::Vector3d edge =
-        camera_from_target * axes.fromFrame(tread.low_edge.value, y, tread.position);
-    const double probe =
-        std::max(kFrontProbe, kFrontProbePerTolerance * planeTolerance(edge.z() * edge.z()));
-    const Eigen::Vector3d p =
-        camera_from_target * axes.fromFrame(tread.low_edge.value - probe, y, tread.position);
-    if (!(p.z() > 0.0)) continue;
-    const int u = static_cast<int>(std::lround(k.fx * p.x() / p.z() + k.cx));
-    const int v = static_cast<int>(std::lround(k.fy * p.y() / p.z() + k.cy));
-    if (u < 0 || v < 0 || u >= depth->cols || v >= depth->rows) {
-      ++outside;
-      continue;
-    }
-    // Dark or shiny surfaces leave only speckles of valid depth: the nearest reading within a
-    // few columns.
-    double measured = kNotEstimated;
-    for (int du = 0; du <= 2 * kFrontProbeColumns && std::isnan(measured); ++du) {
-      const int offset = (du % 2 == 0 ? 1 : -1) * ((du + 1) / 2);  // 0, -1, 1, -2, 2, ...
-      measured = depthMetres(*depth, u + offset, v);
-    }
-    if (std::isnan(measured)) continue;
-    ++valid;
-    on_plane += std::abs(measured - p.z()) <= planeTolerance(p.z() * p.z());
-  }
+  const LevelProbe probe = probeLevelLine(observation, axes, tread.low_edge.value, kFrontProbe,
+                                          y_low, y_high, tread.position);
   // Most probes past the image border: the edge lies within a probe of where the view ends
   // (depth labels stop a few rows short of it). Where the labels show risers, a nosing that
   // close to the border shows its riser below it; without one, the view ends the surface.
-  if (observation.risers_labelled && outside >= 2 * kFrontSamples / 3) return true;
+  if (observation.risers_labelled && probe.outside >= 2 * probe.samples / 3) return true;
   // Otherwise a third of the samples decide: near the camera the probe often falls on dropouts.
-  return valid >= kFrontSamples / 3 && on_plane >= kFrontContinuesShare * valid;
+  return probe.valid >= probe.samples / 3 && probe.on_plane >= kFrontContinuesShare * probe.valid;
+}
+
+// False when the depth shows no floor at the riser's foot, in front of it: something nearer
+// hides it (a table top in front of a sofa's front), or the rays pass where that floor would be
+// (a table's apron hangs above the floor). The riser's bottom edge is then where it stops being
+// seen, not where it meets the floor, and its rise is unknown.
+bool riserFootSeen(const StairObservation& observation, const Surface& riser, const Axes& axes) {
+  if (observation.depth == nullptr || observation.depth->empty() || !riser.low_edge.real()) {
+    return true;
+  }
+  double y_low = 0.0, y_high = 0.0;
+  lateralRange(riser, y_low, y_high);
+  const LevelProbe probe = probeLevelLine(observation, axes, riser.position, kFootProbe, y_low,
+                                          y_high, riser.low_edge.value, kFootHeightError);
+  return !(probe.valid >= probe.samples / 3 &&
+           probe.nearer + probe.farther >= kFootOffShare * probe.valid);
 }
 
 // A step per tread whose nosing is known: its front edge and its riser's plane less the
@@ -215,6 +205,10 @@ void addTreadSteps(const StairObservation& observation, const Axes& axes,
     if (!(weights > 0.0)) continue;
     // Its front edge is only where the mask stops: the floor, not a step.
     if (step.riser < 0 && surfaceGoesOnPastFront(observation, tread, axes)) continue;
+    if (step.riser >= 0) {
+      step.riser_foot_seen =
+          riserFootSeen(observation, surfaces.risers[static_cast<std::size_t>(step.riser)], axes);
+    }
     step.nosing_x = sum / weights;
     step.nosing_stddev = 1.0 / std::sqrt(weights);
     step.nosing_valid = true;
@@ -229,9 +223,9 @@ void addTreadSteps(const StairObservation& observation, const Axes& axes,
 // A riser alone places a step when its top edge was seen, or when the image border cuts it
 // within a few centimetres of a full riser's height (the nosing is at the border; the step's
 // height is then inferred from the typical riser).
-void addRiserSteps(const StairModelParams& params, const MeasuredSurfaces& surfaces,
-                   const Pairing& pairing, const NosingOffsets& offsets,
-                   std::vector<StepBuild>& steps) {
+void addRiserSteps(const StairModelParams& params, const StairObservation& observation,
+                   const Axes& axes, const MeasuredSurfaces& surfaces, const Pairing& pairing,
+                   const NosingOffsets& offsets, std::vector<StepBuild>& steps) {
   const std::vector<Surface>& risers = surfaces.risers;
   std::vector<double> riser_heights;
   for (const Surface& riser : risers) {
@@ -260,6 +254,7 @@ void addRiserSteps(const StairModelParams& params, const MeasuredSurfaces& surfa
     step.height = (top_cut ? riser.low_edge.value + typical_height : riser.high_edge.value) +
                   offsets.thickness;
     step.height_measured = !top_cut;
+    step.riser_foot_seen = riserFootSeen(observation, riser, axes);
     step.height_stddev = riser.high_edge.stddev;
     step.nosing_x = riser.position - offsets.overhang;
     step.nosing_stddev = std::hypot(riser.position_stddev, offsets.overhang_stddev);
@@ -277,7 +272,7 @@ void pairSteps(const StairModelParams& params, const StairObservation& observati
   const Pairing pairing = pairRisersWithTreads(params, surfaces);
   const NosingOffsets offsets = nosingOffsets(surfaces, pairing);
   addTreadSteps(observation, axes, surfaces, pairing, offsets, steps);
-  addRiserSteps(params, surfaces, pairing, offsets, steps);
+  addRiserSteps(params, observation, axes, surfaces, pairing, offsets, steps);
   std::sort(steps.begin(), steps.end(),
             [](const StepBuild& a, const StepBuild& b) { return a.height < b.height; });
 }

@@ -102,6 +102,9 @@ struct StepBuild {
   // False when the height is inferred (a riser whose top the image border cuts): its rises are
   // not measured.
   bool height_measured = true;
+  // False when the depth shows no floor at its riser's foot (out of view, or hidden by
+  // something nearer): the riser's bottom edge is no foot, so its rise is not measured.
+  bool riser_foot_seen = true;
   bool nosing_from_line = false;
   double y_low = 0.0, y_high = 0.0;
   double width = kNotEstimated, width_stddev = kNotEstimated;
