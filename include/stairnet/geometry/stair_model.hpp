@@ -27,9 +27,9 @@ struct StairModelParams {
   double max_rise = 0.30;
   double min_run = 0.15;
   double max_run = 0.50;
-  // Each step of a stair of up to 3 steps must be at least this wide where both its ends are
-  // in view (metres): narrower "steps" are boxes and clutter (real flights are 0.6 m and more).
-  double min_step_width = 0.5;
+  // A stair of a single step must be at least this wide where both its ends are in view
+  // (metres): narrower single "steps" are boxes and clutter.
+  double min_single_step_width = 0.5;
   // Tread normals within this angle of up, riser normals within this angle of horizontal.
   double max_tread_tilt_deg = 15.0;
   double max_riser_tilt_deg = 15.0;

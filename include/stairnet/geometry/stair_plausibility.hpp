@@ -34,9 +34,6 @@ enum class Implausibility {
   // A one-step stair whose tread's free fit is not level or not defined: with no other step to
   // confirm it, a curb must show a level tread (a door jamb's foot or a mask's fringe does not).
   kSingleStepTreadNotLevel,
-  // A short flight (up to 3 steps) with a step narrower than StairModelParams::min_step_width
-  // where both its sides are in view: a box, or two boxes of different heights side by side.
-  kNarrowStep,
   // No surface with a defined free fit is level (treads) or vertical within max_riser_tilt_deg
   // (risers), in a flight of any length: a ramp cut into bands, whatever class they got.
   kNoUprightSurface,

@@ -45,21 +45,29 @@ bool noLevelTread(const StairEstimate& estimate) {
          std::none_of(estimate.steps.begin(), estimate.steps.end(), levelTread);
 }
 
-// Of the surfaces whose free fit is defined, none is level (a tread) or vertical (a riser): a
-// ramp's bands whatever class the masks gave them, in a flight of any length.
+// Most surfaces with points have a defined free fit, and none of those is level (a tread) or
+// vertical (a riser): a ramp's bands whatever class the masks gave them, in a flight of any
+// length. A real flight whose treads the masks call riser fits only a few of its mixed
+// surfaces, and those tilt as much: most of its surfaces fit no plane, and it is kept.
 bool noUprightSurface(const StairEstimate& estimate, const StairModelParams& params) {
-  bool measured = false;
+  int seen = 0, fitted = 0;
   for (const StairStepEstimate& step : estimate.steps) {
-    if (step.has_tread && std::isfinite(step.tread_tilt_deg)) {
-      if (step.tread_tilt_deg <= kMaxLevelTreadTiltDeg) return false;
-      measured = true;
+    if (step.has_tread && step.tread_point_count > 0) {
+      ++seen;
+      if (std::isfinite(step.tread_tilt_deg)) {
+        if (step.tread_tilt_deg <= kMaxLevelTreadTiltDeg) return false;
+        ++fitted;
+      }
     }
-    if (step.has_riser && std::isfinite(step.riser_tilt_deg)) {
-      if (step.riser_tilt_deg <= params.max_riser_tilt_deg) return false;
-      measured = true;
+    if (step.has_riser && step.riser_point_count > 0) {
+      ++seen;
+      if (std::isfinite(step.riser_tilt_deg)) {
+        if (step.riser_tilt_deg <= params.max_riser_tilt_deg) return false;
+        ++fitted;
+      }
     }
   }
-  return measured;
+  return fitted > 0 && 2 * fitted > seen;
 }
 
 }  // namespace
@@ -102,12 +110,6 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
       return Implausibility::kRiserFacingDownstairsView;
     }
   }
-  if (short_flight &&
-      std::any_of(estimate.steps.begin(), estimate.steps.end(), [&](const StairStepEstimate& step) {
-        return std::isfinite(step.width) && step.width < params.min_step_width;
-      })) {
-    return Implausibility::kNarrowStep;
-  }
   if (tiltedLanding(estimate)) return Implausibility::kTiltedLanding;
   if (noLevelTread(estimate)) return Implausibility::kNoLevelTread;
   if (noUprightSurface(estimate, params)) return Implausibility::kNoUprightSurface;
@@ -132,8 +134,6 @@ const char* implausibilityName(Implausibility implausibility) {
       return "no level tread";
     case Implausibility::kSingleStepTreadNotLevel:
       return "single step without a level tread";
-    case Implausibility::kNarrowStep:
-      return "step narrower than a stair";
     case Implausibility::kNoUprightSurface:
       return "no level tread or vertical riser";
     case Implausibility::kNone:

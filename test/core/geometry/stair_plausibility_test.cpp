@@ -21,6 +21,8 @@ StairStepEstimate step(double rise, double run, bool tread, bool riser, double t
   s.tread_tilt_deg = tread ? tread_tilt_deg : NAN;
   s.riser_tilt_deg = riser ? 0.5 : NAN;
   s.riser_height = riser ? riser_height : NAN;
+  s.tread_point_count = tread ? 500 : 0;
+  s.riser_point_count = riser ? 500 : 0;
   return s;
 }
 
@@ -159,34 +161,6 @@ TEST(StairPlausibility, ShortFlightNeedsALevelTread) {
   EXPECT_EQ(findImplausibility(longer, params), Implausibility::kNone);
 }
 
-// The same step with its width measured (both sides in view).
-StairStepEstimate withWidth(StairStepEstimate s, double width) {
-  s.width = width;
-  return s;
-}
-
-TEST(StairPlausibility, BoxesOfTwoHeightsSideBySideAreRefused) {
-  const StairModelParams params;
-  // A 0.25 m box beside a 0.45 m one, each 0.4 m wide: two "steps" of plausible rise and run
-  // whose sides are both in view.
-  const StairEstimate boxes =
-      stairOf(kUp, {withWidth(step(0.25, 0.30, true, true, 0.2, 0.25), 0.40),
-                    withWidth(step(0.20, NAN, true, false, 0.1, NAN), 0.38)});
-  EXPECT_EQ(findImplausibility(boxes, params), Implausibility::kNarrowStep);
-  // A real two-step stair 0.9 m wide passes; so does one whose side runs out of view.
-  StairEstimate stair = boxes;
-  for (StairStepEstimate& s : stair.steps) s.width = 0.9;
-  EXPECT_EQ(findImplausibility(stair, params), Implausibility::kNone);
-  stair.steps[0].width = NAN;
-  EXPECT_EQ(findImplausibility(stair, params), Implausibility::kNone);
-  // In a flight of four a narrow far step is a fragment of its tread's mask.
-  StairEstimate longer = boxes;
-  for (int i = 0; i < 2; ++i) {
-    longer.steps.push_back(withWidth(step(0.20, 0.30, true, true, 0.2, 0.20), 0.9));
-  }
-  EXPECT_EQ(findImplausibility(longer, params), Implausibility::kNone);
-}
-
 TEST(StairPlausibility, CurbNeedsALevelTread) {
   const StairModelParams params;
   const StairEstimate curb = stairOf(kUp, {step(0.15, NAN, true, true, 0.3, 0.15)});
@@ -216,6 +190,15 @@ TEST(StairPlausibility, RampBandsOfAnyClassAreRefused) {
   StairEstimate flight = ramp;
   flight.steps[2].riser_tilt_deg = params.max_riser_tilt_deg - 1.0;
   EXPECT_EQ(findImplausibility(flight, params), Implausibility::kNone);
+  // A flight of eleven whose treads the masks call riser: three of its mixed surfaces fit a
+  // plane, 85-88 degrees off vertical, the other eight none. Too few fits to tell a ramp.
+  std::vector<StairStepEstimate> mixed;
+  for (int i = 0; i < 11; ++i) {
+    StairStepEstimate s = step(0.11, 0.35, false, true, NAN, 0.11);
+    s.riser_tilt_deg = (i >= 5 && i < 8) ? 85.0 + i - 5 : NAN;
+    mixed.push_back(s);
+  }
+  EXPECT_EQ(findImplausibility(stairOf(kUp, mixed), params), Implausibility::kNone);
 }
 
 TEST(StairPlausibility, NoStairIsNothingToRefuse) {

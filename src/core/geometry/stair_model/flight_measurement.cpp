@@ -242,7 +242,7 @@ void measureFlight(const StairModelParams& params, const Axes& axes, int sign, d
   const bool plausible_single =
       n == 1 && std::isfinite(rise0) && rise0 >= params.min_rise - kLimitSlack &&
       rise0 <= params.max_rise + kLimitSlack &&
-      !(std::isfinite(flight[0].width) && flight[0].width < params.min_step_width);
+      !(std::isfinite(flight[0].width) && flight[0].width < params.min_single_step_width);
   if (n < 2 && !plausible_single) {
     estimate.clear();
     estimate.gravity_aligned = gravity_aligned;
