@@ -45,6 +45,31 @@ bool noLevelTread(const StairEstimate& estimate) {
          std::none_of(estimate.steps.begin(), estimate.steps.end(), levelTread);
 }
 
+// Most surfaces with points have a defined free fit, and none of those is level (a tread) or
+// vertical (a riser): a ramp's bands whatever class the masks gave them, in a flight of any
+// length. A real flight whose treads the masks call riser fits only a few of its mixed
+// surfaces, and those tilt as much: most of its surfaces fit no plane, and it is kept.
+bool noUprightSurface(const StairEstimate& estimate, const StairModelParams& params) {
+  int seen = 0, fitted = 0;
+  for (const StairStepEstimate& step : estimate.steps) {
+    if (step.has_tread && step.tread_point_count > 0) {
+      ++seen;
+      if (std::isfinite(step.tread_tilt_deg)) {
+        if (step.tread_tilt_deg <= kMaxLevelTreadTiltDeg) return false;
+        ++fitted;
+      }
+    }
+    if (step.has_riser && step.riser_point_count > 0) {
+      ++seen;
+      if (std::isfinite(step.riser_tilt_deg)) {
+        if (step.riser_tilt_deg <= params.max_riser_tilt_deg) return false;
+        ++fitted;
+      }
+    }
+  }
+  return fitted > 0 && 2 * fitted > seen;
+}
+
 }  // namespace
 
 Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
@@ -55,6 +80,7 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
     if (!step.has_riser || !step.has_tread || !riseWithin(step.rise, params)) {
       return Implausibility::kIncompleteSingleStep;
     }
+    if (!levelTread(step)) return Implausibility::kSingleStepTreadNotLevel;
   }
   const bool ascending = estimate.direction == StairDirection::kAscending;
   const bool descending = estimate.direction == StairDirection::kDescending;
@@ -86,6 +112,7 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
   }
   if (tiltedLanding(estimate)) return Implausibility::kTiltedLanding;
   if (noLevelTread(estimate)) return Implausibility::kNoLevelTread;
+  if (noUprightSurface(estimate, params)) return Implausibility::kNoUprightSurface;
   return Implausibility::kNone;
 }
 
@@ -105,6 +132,10 @@ const char* implausibilityName(Implausibility implausibility) {
       return "landing of a descent not level";
     case Implausibility::kNoLevelTread:
       return "no level tread";
+    case Implausibility::kSingleStepTreadNotLevel:
+      return "single step without a level tread";
+    case Implausibility::kNoUprightSurface:
+      return "no level tread or vertical riser";
     case Implausibility::kNone:
       break;
   }

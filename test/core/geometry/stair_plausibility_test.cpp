@@ -21,6 +21,8 @@ StairStepEstimate step(double rise, double run, bool tread, bool riser, double t
   s.tread_tilt_deg = tread ? tread_tilt_deg : NAN;
   s.riser_tilt_deg = riser ? 0.5 : NAN;
   s.riser_height = riser ? riser_height : NAN;
+  s.tread_point_count = tread ? 500 : 0;
+  s.riser_point_count = riser ? 500 : 0;
   return s;
 }
 
@@ -157,6 +159,46 @@ TEST(StairPlausibility, ShortFlightNeedsALevelTread) {
   StairEstimate longer = ramp;
   longer.steps.insert(longer.steps.begin() + 1, 2, step(0.12, 0.40, true, true, 6.0, 0.12));
   EXPECT_EQ(findImplausibility(longer, params), Implausibility::kNone);
+}
+
+TEST(StairPlausibility, CurbNeedsALevelTread) {
+  const StairModelParams params;
+  const StairEstimate curb = stairOf(kUp, {step(0.15, NAN, true, true, 0.3, 0.15)});
+  EXPECT_EQ(findImplausibility(curb, params), Implausibility::kNone);
+  // A door jamb's foot: a riser and a "tread" whose fit is no plane (a sliver).
+  StairEstimate jamb = curb;
+  jamb.steps[0].tread_tilt_deg = NAN;
+  EXPECT_EQ(findImplausibility(jamb, params), Implausibility::kSingleStepTreadNotLevel);
+  StairEstimate sloped = curb;
+  sloped.steps[0].tread_tilt_deg = kMaxLevelTreadTiltDeg + 0.5;
+  EXPECT_EQ(findImplausibility(sloped, params), Implausibility::kSingleStepTreadNotLevel);
+}
+
+TEST(StairPlausibility, RampBandsOfAnyClassAreRefused) {
+  const StairModelParams params;
+  // A ramp cut into five bands, three of them labelled riser: their fits 83-87 degrees off
+  // vertical, the treads' fits undefined.
+  std::vector<StairStepEstimate> steps;
+  for (int i = 0; i < 5; ++i) {
+    StairStepEstimate s = step(0.1, 0.4, i < 2, i >= 2, NAN, 0.14);
+    if (i >= 2) s.riser_tilt_deg = 83.0 + i;
+    steps.push_back(s);
+  }
+  const StairEstimate ramp = stairOf(kUp, steps);
+  EXPECT_EQ(findImplausibility(ramp, params), Implausibility::kNoUprightSurface);
+  // One riser within max_riser_tilt_deg of vertical: a flight whose far surfaces fit badly.
+  StairEstimate flight = ramp;
+  flight.steps[2].riser_tilt_deg = params.max_riser_tilt_deg - 1.0;
+  EXPECT_EQ(findImplausibility(flight, params), Implausibility::kNone);
+  // A flight of eleven whose treads the masks call riser: three of its mixed surfaces fit a
+  // plane, 85-88 degrees off vertical, the other eight none. Too few fits to tell a ramp.
+  std::vector<StairStepEstimate> mixed;
+  for (int i = 0; i < 11; ++i) {
+    StairStepEstimate s = step(0.11, 0.35, false, true, NAN, 0.11);
+    s.riser_tilt_deg = (i >= 5 && i < 8) ? 85.0 + i - 5 : NAN;
+    mixed.push_back(s);
+  }
+  EXPECT_EQ(findImplausibility(stairOf(kUp, mixed), params), Implausibility::kNone);
 }
 
 TEST(StairPlausibility, NoStairIsNothingToRefuse) {

@@ -16,7 +16,7 @@ struct Spacing {
 
 // Rise of a step from its riser alone (riser bottom to tread), when its bottom edge is real.
 double riserRise(const StepBuild& step, const MeasuredSurfaces& surfaces, double& stddev) {
-  if (step.riser < 0 || !step.height_measured) return kNotEstimated;
+  if (step.riser < 0 || !step.height_measured || !step.riser_foot_seen) return kNotEstimated;
   const Surface& riser = surfaces.risers[static_cast<std::size_t>(step.riser)];
   if (!riser.low_edge.real()) return kNotEstimated;
   stddev = std::hypot(riser.low_edge.stddev, step.height_stddev);
