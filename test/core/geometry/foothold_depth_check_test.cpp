@@ -403,18 +403,23 @@ TEST(FootholdDepthCheck, ATrackedSideOutOfTheImageCountsAsAtTheBorder) {
   EXPECT_NEAR(leftY(tracked.after), leftY(tracked.before), 1e-9);
 }
 
+// A usable region whose front ends between the true margin and max_lag behind it.
+void expectFrontTrimmedWithin(const Checked& r, double max_lag) {
+  ASSERT_TRUE(r.after.usable());
+  const double safe_front = kNosingX + kDefaults.front_margin;
+  EXPECT_GE(frontX(r.after), safe_front);
+  EXPECT_LE(frontX(r.after), safe_front + max_lag);
+}
+
 // The tread plane (and the nosing) fitted 1.5 cm above the true tread, the nosing 6 cm in front
 // of the true one: at this view a pixel sees the tread 2.7 cm further along the climb than where
 // its ray meets the fitted plane. The scans place each pixel on the surface the depth shows (the
 // plane moved by the region's own offset), so the front still ends behind the true margin.
 TEST(FootholdDepthCheck, APlaneFittedAboveTheTreadTrimsToTheTrueNosing) {
   const Camera c = camera();
-  const Checked r =
-      check(stepEstimate(kNosingX - 0.06, -kHalfWidth, kRise + 0.015), render(Scene(), c), c);
-  ASSERT_TRUE(r.after.usable());
-  const double safe_front = kNosingX + kDefaults.front_margin;
-  EXPECT_GE(frontX(r.after), safe_front);
-  EXPECT_LE(frontX(r.after), safe_front + kMaxLag);
+  expectFrontTrimmedWithin(
+      check(stepEstimate(kNosingX - 0.06, -kHalfWidth, kRise + 0.015), render(Scene(), c), c),
+      kMaxLag);
 }
 
 // The nosing turned 0.12 rad against the true one (14 cm in front of it at the right end, 2 cm
@@ -474,11 +479,7 @@ cv::Mat roundedToDisparitySteps(cv::Mat depth, double step_px) {
 void expectFrontsTrimmedWithin(const cv::Mat& depth, const Camera& c, double max_lag) {
   for (const double overrun : {0.05, 0.06, 0.07, 0.08}) {
     SCOPED_TRACE(overrun);
-    const Checked r = check(stepEstimate(kNosingX - overrun), depth, c);
-    ASSERT_TRUE(r.after.usable());
-    const double safe_front = kNosingX + kDefaults.front_margin;
-    EXPECT_GE(frontX(r.after), safe_front);
-    EXPECT_LE(frontX(r.after), safe_front + max_lag);
+    expectFrontTrimmedWithin(check(stepEstimate(kNosingX - overrun), depth, c), max_lag);
   }
 }
 
