@@ -64,6 +64,13 @@ struct StairModelParams {
   // Continue the flight beyond its far end where the depth shows the steps its rise and run
   // predict (FlightExtender): the far steps' surfaces no longer separate in the masks.
   bool extend_flight = true;
+  // A step the extension adds needs this share of min_surface_pixels on its predicted tread or
+  // riser. The extension counts only the pixels within the depth noise of the predicted plane
+  // and apart from the next step's, about 10-25 % fewer than the surface's own pixels: where
+  // masks segmented the nearer steps, 1 keeps the extension to the steps they could not; a
+  // flight from the depth alone (StairModelFusion sets 0.8 there) leaves the extension the
+  // thin lowest treads of a descent and the short far risers of an ascent that 400 pixels show.
+  double extension_support_share = 1.0;
   // Before segmenting, give points the class their depth shows where it clearly contradicts the
   // network on a large share of a class (OrientationRelabeler: a flight labelled riser
   // throughout). Needs the observation's depth and gravity.

@@ -1,5 +1,6 @@
 #include "stairnet/geometry/stair_model.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -18,10 +19,12 @@
 namespace stairnet {
 namespace {
 
-// The extension places a step on as many pixels as the segmentation needs for a surface.
+// The extension places a step on as many pixels as the segmentation needs for a surface, less
+// those its count leaves out (StairModelParams::extension_support_share).
 FlightExtensionParams extensionParams(const StairModelParams& params) {
   FlightExtensionParams extension;
-  extension.min_surface_pixels = params.min_surface_pixels;
+  extension.min_surface_pixels = static_cast<int>(
+      std::lround(params.extension_support_share * params.min_surface_pixels));
   return extension;
 }
 

@@ -11,6 +11,9 @@ namespace {
 constexpr double kDepthTreadTiltDeg = 4.0;
 constexpr int kMaxUnconfirmedSteps = 3;
 constexpr int kMinLevelBandSteps = 3;
+// The depth's flights leave the extension the lowest treads of a descent and the far risers of
+// an ascent, where its pixel count falls short of the surfaces' (extension_support_share).
+constexpr double kDepthExtensionSupportShare = 0.8;
 
 // The depth labels are the depth's own classes: the relabeler has nothing to correct there.
 StairModelParams depthEstimatorParams(StairModelParams params) {
@@ -20,6 +23,8 @@ StairModelParams depthEstimatorParams(StairModelParams params) {
   // cut by height into fragments it would make a flight. A tread fitted freely to the depth is
   // level within a degree or two.
   params.max_tread_tilt_deg = std::min(params.max_tread_tilt_deg, kDepthTreadTiltDeg);
+  params.extension_support_share =
+      std::min(params.extension_support_share, kDepthExtensionSupportShare);
   return params;
 }
 
