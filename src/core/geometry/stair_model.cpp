@@ -23,8 +23,8 @@ namespace {
 // those its count leaves out (StairModelParams::extension_support_share).
 FlightExtensionParams extensionParams(const StairModelParams& params) {
   FlightExtensionParams extension;
-  extension.min_surface_pixels = static_cast<int>(
-      std::lround(params.extension_support_share * params.min_surface_pixels));
+  extension.min_surface_pixels =
+      static_cast<int>(std::lround(params.extension_support_share * params.min_surface_pixels));
   return extension;
 }
 

@@ -38,6 +38,16 @@ DepthCount countFromDepth(int index) {
   return count;
 }
 
+// Detected in its true direction, with every visible step and the true rise.
+void expectEveryVisibleStep(const DepthCount& c, int index) {
+  ASSERT_TRUE(c.estimate.detected) << "scene " << index;
+  EXPECT_EQ(c.estimate.direction,
+            c.ascending ? StairDirection::kAscending : StairDirection::kDescending)
+      << "scene " << index;
+  EXPECT_EQ(c.estimate.step_count, c.visible) << "scene " << index;
+  EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.01) << "scene " << index;
+}
+
 TEST(DepthStepCount, ExtensionStopsWhereTheDepthMovesAStepOffTheRun) {
   // Ascending from 2.59 m (scene 49): past the top visible riser the extension's refinement
   // found the same riser again, a "step" 3.6 cm behind it, and that run made the whole stair
@@ -89,14 +99,22 @@ TEST(DepthStepCount, DarkFlightsCountFromTheirFilledSpecks) {
   // chords, which found no step of the ascending flight at 2.43 m (scene 42) and one short of
   // the descending one at 0.84 m (scene 145). With the specks' holes filled (SparseDepthFiller)
   // every visible step counts, its rise right.
-  for (const int index : {42, 145}) {
-    const DepthCount c = countFromDepth(index);
-    ASSERT_TRUE(c.estimate.detected) << "scene " << index;
-    EXPECT_EQ(c.estimate.direction,
-              c.ascending ? StairDirection::kAscending : StairDirection::kDescending);
-    EXPECT_EQ(c.estimate.step_count, c.visible) << "scene " << index;
-    EXPECT_NEAR(c.estimate.mean_rise, c.true_rise, 0.01) << "scene " << index;
-  }
+  for (const int index : {42, 145}) expectEveryVisibleStep(countFromDepth(index), index);
+}
+
+TEST(DepthStepCount, ExtensionFindsTheThinEndStepsOfADepthFlight) {
+  // The extension counts only the pixels within the depth noise of its predicted plane, fewer
+  // than a surface's own: the far top riser of the ascent at 2.79 m (scene 73) and the lowest
+  // tread of the descent at 1.62 m (scene 80), each a few hundred pixels, went missing. From
+  // the depth alone an added step needs 80 % of a surface's pixels: every visible step counts.
+  const DepthCount ascent = countFromDepth(73);
+  EXPECT_EQ(ascent.visible, 11);
+  expectEveryVisibleStep(ascent, 73);
+  EXPECT_NEAR(ascent.estimate.mean_run, ascent.true_run, 0.01);
+  const DepthCount descent = countFromDepth(80);
+  EXPECT_EQ(descent.visible, 4);
+  expectEveryVisibleStep(descent, 80);
+  EXPECT_NEAR(descent.estimate.mean_run, descent.true_run, 0.01);
 }
 
 }  // namespace
