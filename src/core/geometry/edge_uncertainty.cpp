@@ -8,6 +8,14 @@ namespace stairnet {
 
 namespace {
 
+// The estimator's own sigmas of a nosing and of a side (from the spread of the points along
+// the edge) run about twice the errors the ground truth shows: over 200 scenes at 0.5-3 m on
+// each of five seeds, ground-truth masks' nosing error / sigma has p95 0.6-0.9 and the sides'
+// 0.4-0.6. Scaled by these factors, p95 is about 1-1.5: k = 2 sigmas then keep about the one-
+// sided 98 % they are meant to, not 99.99 %. The back edge's (p95 1.3-1.5) stays as it is.
+constexpr double kOwnNosingSigmaScale = 0.6;
+constexpr double kOwnSideSigmaScale = 0.5;
+
 // RMS angle (radians) of the risers' horizontal normals about the climbing direction.
 double yawUncertainty(const StairEstimate& estimate) {
   const Eigen::Vector3d x = estimate.climbDirection(), z = estimate.up();
@@ -69,14 +77,16 @@ void edgeUncertainties(const StairEstimate& estimate, std::vector<EdgeUncertaint
     const auto combine = [](double a, double b, double c) {
       return std::sqrt(a * a + b * b + c * c);
     };
-    e.nosing = combine(finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
+    e.nosing =
+        combine(kOwnNosingSigmaScale * finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
     e.back = combine(finiteOr(step.back_stddev, 0.0), turn, next_residual);
     // A turned direction moves the sides' ends across as well, by half the tread's depth.
     const double tread_depth =
         std::isfinite(step.run) && step.run > 0.0 ? step.run : finiteOr(step.visible_depth, 0.0);
     const double side_turn = yaw * 0.5 * tread_depth;
-    e.start_side = std::hypot(finiteOr(step.start_side_stddev, 0.0), side_turn);
-    e.end_side = std::hypot(finiteOr(step.end_side_stddev, 0.0), side_turn);
+    e.start_side =
+        std::hypot(kOwnSideSigmaScale * finiteOr(step.start_side_stddev, 0.0), side_turn);
+    e.end_side = std::hypot(kOwnSideSigmaScale * finiteOr(step.end_side_stddev, 0.0), side_turn);
   }
 }
 

@@ -24,6 +24,10 @@ using foothold_scan::TreadPlaneSampler;
 constexpr double kFrontPointSpacing = 0.01;
 constexpr double kSidePointSpacing = 0.005;
 constexpr double kSegmentLength = 0.3;
+// A front or back at least this wide is scanned in two stretches or more: one stretch finds
+// the edge at its middle only, and an edge turned against the region (a direction off by
+// degrees, which no riser measured) lies further in at one of its ends.
+constexpr double kMinTwoStretchWidth = 0.1;
 // Lines across the region, for the band the depth sees, this far apart.
 constexpr double kBandStep = 0.01;
 // The interior grid that gives the region's own verdict and the plane's offset in the depth.
@@ -200,17 +204,27 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
     const double side_margin = params.side_margin + params.sigma_k * finiteOr(yaw_rad, 0.0) *
                                                         std::max(band_middle, depth - band_middle);
     // Where the view ends (the image border) the region stops, inset by the margin: no edge
-    // there to check.
+    // there to check. A side said to be at the border whose ring the image shows is not (the
+    // estimate's side lies inside the view: the depth must show it); one whose region runs out
+    // of the image (a nosing drawn past the view) stops where the view does.
+    const double ring = params.side_margin + kScanSlack;
     const auto side_trim = [&](bool right_side, bool at_border) {
+      const auto v_of = [&](double inside) { return right_side ? inside : width - inside; };
+      if (at_border && sampler.inImage(band_middle, v_of(-ring))) at_border = false;
+      double out_of_view = 0.0;
+      if (at_border) {
+        while (out_of_view < 0.5 * width && !sampler.inImage(band_middle, v_of(out_of_view)))
+          out_of_view += foothold_scan::kLineStep;
+      }
       const EdgeScan scan = edgeTrim(
           [&](double inside) {
-            const double v = right_side ? inside : width - inside;
-            return sampler.line(band_start, v, side_spacing, 0.0, side_points, offset,
+            return sampler.line(band_start, v_of(inside), side_spacing, 0.0, side_points, offset,
                                 right_side ? 1.0 : -1.0);
           },
           side_start, width, side_margin, true);
       sides_checked = sides_checked && (scan.verified || at_border);
-      return scan.trim < 0.0 ? width : scan.trim;
+      if (scan.trim < 0.0) return width;
+      return out_of_view > 0.0 ? std::max(scan.trim, out_of_view + side_margin) : scan.trim;
     };
     right = side_trim(true, start_at_border);
     left = side_trim(false, end_at_border);
@@ -222,8 +236,8 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   bool front_checked = false, front_unchecked = false;
   std::vector<Eigen::Vector2d> front_edges, back_edges;
   const double front_width = width - right - left;
-  const int front_segments =
-      std::max(1, static_cast<int>(std::lround(front_width / kSegmentLength)));
+  const int front_segments = std::max(front_width >= kMinTwoStretchWidth ? 2 : 1,
+                                      static_cast<int>(std::lround(front_width / kSegmentLength)));
   const double front_segment = front_width / front_segments;
   const int front_points = std::max(2, static_cast<int>(front_segment / kFrontPointSpacing) + 1);
   const double front_spacing = front_segment / (front_points - 1);

@@ -153,21 +153,25 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
     return line.state == LineState::kFarther ||
            (nearer_is_edge && line.state == LineState::kNearer);
   };
-  // On the tread at the start: the support must reach it from the region's middle (lines
-  // beyond the tread nearest the middle are where the support really ends; two in a row, as one
-  // line in a hundred is off by noise alone). Nearer inside the region is whatever hides it.
-  if (verdict.state == LineState::kOnPlane) {
+  // A line on the tread: the support must reach it from the region's middle (lines beyond the
+  // tread nearest the middle are where the support really ends; two in a row, as one line in a
+  // hundred is off by noise alone). Nearer inside the region is whatever hides it. Returns the
+  // offset of the pair nearest the middle (its verdict in `at`), or -inf where there is none.
+  const auto support_break = [&](double from, LineVerdict& at) {
+    double found = -INFINITY;
     bool outer_off = false;
-    for (double offset = start + kInnerStep; offset < 0.5 * extent; offset += kInnerStep) {
+    for (double offset = from + kInnerStep; offset < 0.5 * extent; offset += kInnerStep) {
       const LineVerdict inner = line_at(offset);
       const bool off = inner.state == LineState::kFarther;
       if (off && outer_off) {
-        start = offset;
-        verdict = inner;
+        found = offset;
+        at = inner;
       }
       outer_off = off;
     }
-  }
+    return found;
+  };
+  if (verdict.state == LineState::kOnPlane) start = std::max(start, support_break(start, verdict));
   // The edge lies between the line judged off and the one before it. Where the residual grows
   // with the distance past the edge (a riser behind a nosing), the first line off lies up to
   // the threshold's lag past where its pixels see the plane; a residual far above the threshold
@@ -191,10 +195,17 @@ EdgeScan edgeTrim(LineAt line_at, double start, double extent, double margin, bo
   // beyond the tread.
   if (verdict.state == LineState::kNearer && !nearer_is_edge) return scan;
   if (verdict.state == LineState::kFarther || verdict.state == LineState::kNearer) {
-    // Already off the tread this far inside: the support begins further in.
+    // Already off the tread this far inside: the support begins further in, at a line on the
+    // tread that the middle reaches (not where a sloped surface beyond the edge crosses the
+    // plane, which reads on it for a few lines).
     for (double offset = start + kLineStep; offset < extent; offset += kLineStep) {
       const LineVerdict inner = line_at(offset);
-      if (inner.state == LineState::kOnPlane) return trim_after(offset - kLineStep, verdict);
+      if (inner.state == LineState::kOnPlane) {
+        const double deeper = support_break(offset, verdict);
+        if (!(deeper > offset)) return trim_after(offset - kLineStep, verdict);
+        offset = deeper;
+        continue;
+      }
       if (inner.state != LineState::kUnknown) verdict = inner;
     }
     scan.trim = -1.0;

@@ -146,13 +146,15 @@ void writeFootholdCsvHeader(std::FILE* file) {
                "back_at_border,run,run_sd,start_err,start_sd,start_border,end_err,end_sd,"
                "end_border,visible_depth,tread_points,riser_points,has_tread,has_riser,"
                "from_line,evidence,rise,depth,width,start_slack,end_slack,riser_angle,half_length,"
-               "nosing_x,height,steps,mean_run,mean_rise,rise_sd,safe_area\n");
+               "nosing_x,height,steps,mean_run,mean_rise,rise_sd,safe_area,nosing_sigma,back_sigma,"
+               "start_sigma,end_sigma,yaw_sigma,unchecked_depth,unchecked_width\n");
 }
 
 void writeFootholdCsvRow(std::FILE* file, const std::string& source, int scene,
                          const Eigen::Vector3d& camera, const StairEstimate& estimate,
                          const Foothold& foothold, const StairStepEstimate& step,
-                         const FootholdCheck& check) {
+                         const FootholdCheck& check, const EdgeUncertainty& sigma,
+                         const Foothold& unchecked) {
   const double range = (step.nosingCentre() - camera).norm();
   // The riser's horizontal normal against the climbing direction (radians, signed).
   double riser_angle = kNotEstimated;
@@ -165,7 +167,7 @@ void writeFootholdCsvRow(std::FILE* file, const std::string& source, int scene,
   std::fprintf(file,
                "%s,%d,%d,%.4f,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.5f,%.5f,"
                "%.5f,%.5f,%d,%.5f,%.5f,%d,%.5f,%d,%d,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,"
-               "%.5f,%.5f,%.5f,%d,%.5f,%.5f,%.5f,%.6f\n",
+               "%.5f,%.5f,%.5f,%d,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f\n",
                source.c_str(), scene, step.index, range, check.tread, check.on_tread,
                static_cast<int>(foothold.status), foothold.has_region, check.front_slack,
                check.back_slack, check.side_slack, check.nosing_error, step.nosing_stddev,
@@ -177,7 +179,8 @@ void writeFootholdCsvRow(std::FILE* file, const std::string& source, int scene,
                foothold.depth, foothold.width, check.start_side_slack, check.end_side_slack,
                riser_angle, 0.5 * (step.nosing_end - step.nosing_start).norm(), step.nosing_x,
                step.height, estimate.step_count, estimate.mean_run, estimate.mean_rise,
-               step.rise_stddev, check.safe_area);
+               step.rise_stddev, check.safe_area, sigma.nosing, sigma.back, sigma.start_side,
+               sigma.end_side, sigma.yaw_rad, unchecked.depth, unchecked.width);
 }
 
 }  // namespace eval

@@ -66,7 +66,8 @@ void writeFootholdCsvHeader(std::FILE* file);
 void writeFootholdCsvRow(std::FILE* file, const std::string& source, int scene,
                          const Eigen::Vector3d& camera, const StairEstimate& estimate,
                          const Foothold& foothold, const StairStepEstimate& step,
-                         const FootholdCheck& check);
+                         const FootholdCheck& check, const EdgeUncertainty& sigma,
+                         const Foothold& unchecked);
 
 }  // namespace eval
 }  // namespace stairnet

@@ -38,6 +38,7 @@ void FootholdScorer::add(const synth::SyntheticFrame& frame, const PinholeIntrin
   ++score_.frames;
   if (!estimate.detected) return;
   computeFootholds(estimate, params_, footholds_);
+  unchecked_ = footholds_;
   FootholdDepthView view;
   view.depth = &frame.depth_mm;
   view.intrinsics = intrinsics;
@@ -54,7 +55,7 @@ void FootholdScorer::add(const synth::SyntheticFrame& frame, const PinholeIntrin
     breakdown_.add(check, foothold, sigmas_[i]);
     if (csv) {
       writeFootholdCsvRow(csv, source, scene, frame.world_from_camera.translation(), estimate,
-                          foothold, step, check);
+                          foothold, step, check, sigmas_[i], unchecked_[i]);
     }
     ++score_.steps;
     // The true safe area of the tread the step is on (none: a false step, no area to lose).

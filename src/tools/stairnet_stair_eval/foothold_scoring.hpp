@@ -64,6 +64,7 @@ class FootholdScorer {
   FootholdScore score_;
   FootholdBreakdown breakdown_;
   std::vector<Foothold> footholds_;
+  std::vector<Foothold> unchecked_;  // before the depth check (the CSV's unchecked extent)
   std::vector<EdgeUncertainty> sigmas_;
 };
 
