@@ -8,14 +8,6 @@ namespace stairnet {
 
 namespace {
 
-// The estimator's own sigmas of a nosing and of a side (from the spread of the points along
-// the edge) run about twice the errors the ground truth shows: over 200 scenes at 0.5-3 m on
-// each of five seeds, ground-truth masks' nosing error / sigma has p95 0.6-0.9 and the sides'
-// 0.4-0.6. Scaled by these factors, p95 is about 1-1.5: k = 2 sigmas then keep about the one-
-// sided 98 % they are meant to, not 99.99 %. The back edge's (p95 1.3-1.5) stays as it is.
-constexpr double kOwnNosingSigmaScale = 0.6;
-constexpr double kOwnSideSigmaScale = 0.5;
-
 // RMS angle (radians) of the risers' horizontal normals about the climbing direction.
 double yawUncertainty(const StairEstimate& estimate) {
   const Eigen::Vector3d x = estimate.climbDirection(), z = estimate.up();
@@ -84,9 +76,14 @@ void edgeUncertainties(const StairEstimate& estimate, std::vector<EdgeUncertaint
     const double tread_depth =
         std::isfinite(step.run) && step.run > 0.0 ? step.run : finiteOr(step.visible_depth, 0.0);
     const double side_turn = yaw * 0.5 * tread_depth;
-    e.start_side =
-        std::hypot(kOwnSideSigmaScale * finiteOr(step.start_side_stddev, 0.0), side_turn);
-    e.end_side = std::hypot(kOwnSideSigmaScale * finiteOr(step.end_side_stddev, 0.0), side_turn);
+    // The calibration was measured on sides the depth showed; at the image border the sigma is
+    // of where the view ends, whose error against the true side nothing measures: kept.
+    const auto side_sigma = [&](double own, bool at_border) {
+      const double scale = at_border ? 1.0 : kOwnSideSigmaScale;
+      return std::hypot(scale * finiteOr(own, 0.0), side_turn);
+    };
+    e.start_side = side_sigma(step.start_side_stddev, step.start_side_at_border);
+    e.end_side = side_sigma(step.end_side_stddev, step.end_side_at_border);
   }
 }
 

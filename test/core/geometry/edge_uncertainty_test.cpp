@@ -12,7 +12,8 @@ namespace {
 
 // A hand-made ascending flight in a stair frame equal to the estimate's frame (x climbing, z
 // up): `count` steps 1 m wide, rise 0.17, run 0.28, each with a riser facing downstairs and
-// edge sigmas of 2 mm.
+// edge sigmas of 2 mm once calibrated (the estimator's own nosing and side sigmas are larger by
+// the calibration's factors).
 StairEstimate flight(int count) {
   StairEstimate estimate;
   estimate.detected = true;
@@ -24,7 +25,9 @@ StairEstimate flight(int count) {
     step.height = 0.17 * i;
     step.nosing_start = Eigen::Vector3d(step.nosing_x, -0.5, step.height);
     step.nosing_end = Eigen::Vector3d(step.nosing_x, 0.5, step.height);
-    step.nosing_stddev = step.back_stddev = step.start_side_stddev = step.end_side_stddev = 0.002;
+    step.nosing_stddev = 0.002 / kOwnNosingSigmaScale;
+    step.back_stddev = 0.002;
+    step.start_side_stddev = step.end_side_stddev = 0.002 / kOwnSideSigmaScale;
     step.has_riser = true;
     step.riser_plane.normal = -Eigen::Vector3d::UnitX();
     estimate.steps.push_back(step);
@@ -48,6 +51,24 @@ TEST(EdgeUncertainty, ARegularFlightKeepsItsStepsOwnSigmas) {
     EXPECT_NEAR(e.end_side, 0.002, 1e-12);
     EXPECT_NEAR(e.yaw_rad, 0.0, 1e-12);
   }
+}
+
+TEST(EdgeUncertainty, TheEstimatorsOwnNosingAndSideSigmasAreCalibratedTheBacksKept) {
+  StairEstimate estimate = flight(4);
+  for (StairStepEstimate& step : estimate.steps) {
+    step.nosing_stddev = step.back_stddev = step.start_side_stddev = step.end_side_stddev = 0.01;
+  }
+  for (const EdgeUncertainty& e : sigmasOf(estimate)) {
+    EXPECT_NEAR(e.nosing, 0.006, 1e-12);
+    EXPECT_NEAR(e.start_side, 0.005, 1e-12);
+    EXPECT_NEAR(e.end_side, 0.005, 1e-12);
+    EXPECT_NEAR(e.back, 0.01, 1e-12);
+  }
+  // A side at the image border keeps its own: nothing measured that calibration there.
+  estimate.steps[1].start_side_at_border = true;
+  const std::vector<EdgeUncertainty> sigmas = sigmasOf(estimate);
+  EXPECT_NEAR(sigmas[1].start_side, 0.01, 1e-12);
+  EXPECT_NEAR(sigmas[1].end_side, 0.005, 1e-12);
 }
 
 TEST(EdgeUncertainty, RisersTurnedFromTheClimbingDirectionAddTheYawAtTheEdgesEnds) {

@@ -1,4 +1,5 @@
 #include "stairnet/geometry/foothold_depth_check.hpp"
+#include "stairnet/geometry/edge_uncertainty.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -117,7 +118,10 @@ StairEstimate stepEstimate(double nosing_x = kNosingX, double right_y = -kHalfWi
   step.nosing_start = Eigen::Vector3d(nosing_x, right_y, height);
   step.nosing_end = Eigen::Vector3d(nosing_x, kHalfWidth, height);
   step.run = back_x - nosing_x;
-  step.nosing_stddev = step.back_stddev = step.start_side_stddev = step.end_side_stddev = kSigma;
+  // The estimator's own sigmas, which calibrate to kSigma.
+  step.nosing_stddev = kSigma / kOwnNosingSigmaScale;
+  step.back_stddev = kSigma;
+  step.start_side_stddev = step.end_side_stddev = kSigma / kOwnSideSigmaScale;
   step.has_tread = true;
   step.tread_plane.normal = Eigen::Vector3d::UnitZ();
   step.tread_plane.offset = -height;
@@ -242,6 +246,24 @@ TEST(FootholdDepthCheck, TrimsASideSpilledOverAGapOntoALedge) {
   EXPECT_GE(rightY(r.after), safe_right);
   EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
   EXPECT_NEAR(leftY(r.after), leftY(r.before), 1e-9);
+}
+
+// A side spilled 0.66 m, past the ledge: the scan starts on the floor beyond it, and the first
+// lines on the plane inward are the ledge's. The support from the region's middle ends at the
+// flight's side (the gap reads farther), so the side moves in to there, not onto the ledge.
+// The camera 0.45 m to the right sees the floor beyond the ledge; the left side is out of view.
+TEST(FootholdDepthCheck, ASideThatStartsOffTheTreadMovesInPastALedgeToTheFlightsSide) {
+  Camera c = camera();
+  c.frame_from_camera.translation().y() = -0.45;
+  Scene scene;
+  scene.ledge = true;
+  StairEstimate estimate = stepEstimate(kNosingX, -kHalfWidth - 0.66);
+  estimate.steps[0].end_side_at_border = true;
+  const Checked r = check(estimate, render(scene, c), c);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_right = -kHalfWidth + kDefaults.side_margin;
+  EXPECT_GE(rightY(r.after), safe_right);
+  EXPECT_LE(rightY(r.after), safe_right + kMaxLag);
 }
 
 // The run 6 cm too long: the region's back lies 2 cm up the next riser. The camera faces the
@@ -403,6 +425,81 @@ TEST(FootholdDepthCheck, ATrackedSideOutOfTheImageCountsAsAtTheBorder) {
   EXPECT_NEAR(leftY(tracked.after), leftY(tracked.before), 1e-9);
 }
 
+// `depth` with holes (no depth) where its pixels see a point for which in_hole(point) holds.
+template <typename InHole>
+cv::Mat withHoles(cv::Mat depth, const Camera& c, InHole in_hole) {
+  for (int row = 0; row < depth.rows; ++row) {
+    for (int col = 0; col < depth.cols; ++col) {
+      const float z = depth.at<float>(row, col);
+      const Eigen::Vector3d point =
+          c.frame_from_camera * Eigen::Vector3d(z * (col - c.intrinsics.cx) / c.intrinsics.fx,
+                                                z * (row - c.intrinsics.cy) / c.intrinsics.fy, z);
+      if (z > 0.0f && in_hole(point)) depth.at<float>(row, col) = 0.0f;
+    }
+  }
+  return depth;
+}
+
+// The estimate puts the right side at the image border, but the image shows the ring beyond
+// it, where the depth has holes (and on the tread's outer 2 cm): the side is not at the border
+// and the depth does not show it, so the region is withheld as it is without the flag.
+TEST(FootholdDepthCheck, ASideSaidToBeAtTheBorderThatTheImageShowsIsChecked) {
+  const Camera c = camera();
+  const cv::Mat depth = withHoles(render(Scene(), c), c, [](const Eigen::Vector3d& point) {
+    return point.y() < -kHalfWidth + 0.02;
+  });
+  StairEstimate estimate = stepEstimate();
+  const Checked unflagged = check(estimate, depth, c);
+  estimate.steps[0].start_side_at_border = true;
+  const Checked flagged = check(estimate, depth, c);
+  ASSERT_TRUE(flagged.before.usable());
+  EXPECT_EQ(unflagged.after.status, FootholdStatus::kNotSeen);
+  EXPECT_EQ(flagged.after.status, FootholdStatus::kNotSeen);
+}
+
+// The camera 0.55 m to the left: the image's border cuts the tread about 0.1 m right of the
+// middle, but the estimate's nosing runs on to the flight's right side (at the border, as the
+// estimator says). The region stops where the view does, the side margin inside it.
+TEST(FootholdDepthCheck, ARegionRunningOutOfTheImageStopsWhereTheViewDoes) {
+  Camera c = camera();
+  c.frame_from_camera.translation().y() = 0.55;
+  StairEstimate estimate = stepEstimate();
+  estimate.steps[0].start_side_at_border = true;
+  const Checked r = check(estimate, render(Scene(), c), c);
+  ASSERT_TRUE(r.after.usable());
+  // Where the view begins across the region's middle: the first point on the tread (1 mm
+  // apart) that projects into the image.
+  const double middle_x = 0.5 * (frontX(r.before) + backX(r.before));
+  const Eigen::Isometry3d camera_from_frame = c.frame_from_camera.inverse();
+  double view_y = rightY(r.before);
+  for (; view_y < 0.5; view_y += 0.001) {
+    const Eigen::Vector3d p = camera_from_frame * Eigen::Vector3d(middle_x, view_y, kRise);
+    if (c.intrinsics.fx * p.x() / p.z() + c.intrinsics.cx < c.intrinsics.width - 0.5) break;
+  }
+  ASSERT_GT(view_y, rightY(r.before) + 0.1);
+  // Within a scan step (5 mm) of the margin inside it.
+  EXPECT_GE(rightY(r.after), view_y + kDefaults.side_margin);
+  EXPECT_LE(rightY(r.after), view_y + kDefaults.side_margin + 0.006);
+  EXPECT_NEAR(leftY(r.after), leftY(r.before), kMaxLag);
+}
+
+// A region 0.18 m wide whose nosing is turned 0.26 rad against the true one (the direction off
+// by 15 degrees, no riser to measure it): one stretch would find the nosing at its middle and
+// leave the worse end 2.4 cm short; two stretches give the edge's line, trimmed at that end.
+TEST(FootholdDepthCheck, ANarrowRegionsTurnedNosingIsTrimmedAtItsWorseEnd) {
+  const Camera c = camera();
+  StairEstimate estimate = stepEstimate();
+  estimate.steps[0].nosing_start = Eigen::Vector3d(kNosingX - 0.10, -0.15, kRise);
+  estimate.steps[0].nosing_end = Eigen::Vector3d(kNosingX - 0.02, 0.15, kRise);
+  const Checked r = check(estimate, render(Scene(), c), c);
+  ASSERT_NEAR(r.before.width, 0.3 * std::hypot(1.0, 0.08 / 0.3) - 0.12, 1e-9);
+  ASSERT_TRUE(r.after.usable());
+  const double safe_front = kNosingX + kDefaults.front_margin;
+  EXPECT_GE(r.after.region[0].x(), safe_front);
+  EXPECT_GE(r.after.region[3].x(), safe_front);
+  EXPECT_LE(std::min(r.after.region[0].x(), r.after.region[3].x()), safe_front + kMaxLag);
+}
+
 // A usable region whose front ends between the true margin and max_lag behind it.
 void expectFrontTrimmedWithin(const Checked& r, double max_lag) {
   ASSERT_TRUE(r.after.usable());
@@ -445,17 +542,9 @@ TEST(FootholdDepthCheck, ANosingTurnedAgainstTheTreadIsTrimmedAtItsWorseEnd) {
 // not where the floor reads farther beyond it.
 TEST(FootholdDepthCheck, ASideBehindADepthHoleIsTakenWhereTheHoleBegins) {
   const Camera c = camera();
-  cv::Mat depth = render(Scene(), c);
-  for (int row = 0; row < depth.rows; ++row) {
-    for (int col = 0; col < depth.cols; ++col) {
-      const float z = depth.at<float>(row, col);
-      const Eigen::Vector3d point =
-          c.frame_from_camera * Eigen::Vector3d(z * (col - c.intrinsics.cx) / c.intrinsics.fx,
-                                                z * (row - c.intrinsics.cy) / c.intrinsics.fy, z);
-      if (z > 0.0f && point.z() < 0.01 && point.y() > -kHalfWidth - 0.16 && point.y() < -kHalfWidth)
-        depth.at<float>(row, col) = 0.0f;
-    }
-  }
+  const cv::Mat depth = withHoles(render(Scene(), c), c, [](const Eigen::Vector3d& point) {
+    return point.z() < 0.01 && point.y() > -kHalfWidth - 0.16 && point.y() < -kHalfWidth;
+  });
   // The right side 3 cm past the true one: the region's side 3 cm inside it.
   const Checked r = check(stepEstimate(kNosingX, -kHalfWidth - 0.03), depth, c);
   ASSERT_TRUE(r.after.usable());

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "geometry_test_stairs.hpp"
+#include "stairnet/geometry/edge_uncertainty.hpp"
 #include "stairnet/geometry/stair_model.hpp"
 
 namespace stairnet {
@@ -72,10 +73,11 @@ TEST(Footholds, MarginsShrinkTheTreadFromEachEdge) {
 TEST(Footholds, EachMarginGrowsByKSigmaOfItsOwnEdge) {
   StairEstimate estimate = oneStep();
   StairStepEstimate& step = estimate.steps[0];
-  step.nosing_stddev = 0.01;
+  // The estimator's own sigmas, which calibrate (edgeUncertainties) to 1 cm, 2 cm and 3 mm.
+  step.nosing_stddev = 0.01 / kOwnNosingSigmaScale;
   step.back_stddev = 0.005;
-  step.start_side_stddev = 0.02;
-  step.end_side_stddev = 0.003;
+  step.start_side_stddev = 0.02 / kOwnSideSigmaScale;
+  step.end_side_stddev = 0.003 / kOwnSideSigmaScale;
   FootholdParams params;
   params.sigma_k = 2.0;
   expectRegion(footholdOf(estimate, params), 0.04 + 0.02, 0.28 - 0.03 - 0.01, -0.5 + 0.05 + 0.04,
@@ -151,16 +153,19 @@ TEST(Footholds, TheImageBorderIsNoEdge) {
   // side margin and the visible end's sigma inside it (the true side may lie just beyond the
   // view), and nothing is flagged.
   StairEstimate estimate = oneStep();
-  estimate.steps[0].start_side_stddev = 0.05;
-  estimate.steps[0].end_side_stddev = 0.01;
+  estimate.steps[0].start_side_stddev = 0.05 / kOwnSideSigmaScale;  // calibrates to 5 cm
+  estimate.steps[0].end_side_stddev = 0.01 / kOwnSideSigmaScale;
   expectRegion(footholdOf(estimate), 0.04, 0.25, -0.5 + 0.05 + 0.1, 0.5 - 0.05 - 0.02);
+  // Where the view ends the estimator's own sigma is kept (nothing calibrates it there).
   estimate.steps[0].start_side_at_border = true;
+  estimate.steps[0].start_side_stddev = 0.05;
   estimate.steps[0].nosing_start.y() = -0.4;  // where the view ends
   const Foothold f = footholdOf(estimate);
   EXPECT_EQ(f.status, FootholdStatus::kOk);
   EXPECT_NEAR(f.tread_polygon[0].y(), -0.4, 1e-12);
   expectRegion(f, 0.04, 0.25, -0.4 + 0.05 + 0.1, 0.5 - 0.05 - 0.02);
   estimate.steps[0].end_side_at_border = true;
+  estimate.steps[0].end_side_stddev = 0.01;
   expectRegion(footholdOf(estimate), 0.04, 0.25, -0.4 + 0.05 + 0.1, 0.5 - 0.05 - 0.02);
 }
 
