@@ -67,6 +67,9 @@ class StairModelFusion {
   StairEstimate network_estimate_;
   StairEstimate depth_estimate_;
   StairEstimate level_band_estimate_;  // the depth's third pass, on the level bands
+  // The two estimates as the fused choice sees them (far steps out of view removed).
+  StairEstimate fused_network_;
+  StairEstimate fused_depth_;
   std::string depth_problem_;
 };
 

@@ -1,4 +1,6 @@
 #include "stairnet/geometry/stair_model_fusion.hpp"
+#include "stairnet/geometry/fused_stair_choice.hpp"
+#include "stairnet/geometry/nosing_view.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
 
 #include <algorithm>
@@ -9,6 +11,8 @@ namespace stairnet {
 namespace {
 
 constexpr double kDepthTreadTiltDeg = 4.0;
+// A stair this short may be a ledge the drop-off explains (as fuseStairEstimates' unconfirmed
+// stairs).
 constexpr int kMaxUnconfirmedSteps = 3;
 constexpr int kMinLevelBandSteps = 3;
 
@@ -56,32 +60,6 @@ bool consistent(const std::vector<double>& values, double low, double high) {
   return std::all_of(values.begin(), values.end(), [&](double value) {
     return value >= low && value <= high && std::abs(value - centre) <= tolerance;
   });
-}
-
-// Steps of `chosen` that `other` found at the same place (nosing centres within a sixth of the
-// chosen stair's smaller step dimension, at least 3 cm) become kBoth, the others `own`.
-void markEvidence(const StairEstimate& other, EvidenceSource own, StairEstimate& chosen) {
-  const double step_size =
-      std::min(finiteOr(chosen.mean_rise, 0.17), finiteOr(chosen.mean_run, 0.28));
-  const double match = std::max(0.03, step_size / 6.0);
-  int both = 0;
-  for (StairStepEstimate& step : chosen.steps) {
-    step.source = own;
-    if (!other.detected) continue;
-    for (const StairStepEstimate& candidate : other.steps) {
-      if ((candidate.nosingCentre() - step.nosingCentre()).norm() <= match) {
-        step.source = EvidenceSource::kBoth;
-        ++both;
-        break;
-      }
-    }
-  }
-  chosen.source = both > 0 ? EvidenceSource::kBoth : own;
-  // One source's stair is less certain than one both confirm.
-  const double share = chosen.steps.empty()
-                           ? 0.0
-                           : static_cast<double>(both) / static_cast<double>(chosen.steps.size());
-  chosen.confidence = std::clamp(chosen.confidence * (0.7 + 0.3 * share), 0.0, 1.0);
 }
 
 }  // namespace
@@ -213,30 +191,15 @@ void StairModelFusion::estimate(const StairObservation& observation, StairEstima
     return;
   }
 
-  // Fused: the network's stair unless the depth shows a (plausible) stair the network misses,
-  // climbs the other way, or cuts short.
-  const StairEstimate& network = network_estimate_;
-  const StairEstimate& depth = depth_estimate_;
-  const bool depth_wins = depth.detected && (!network.detected || network.step_count == 0 ||
-                                             network.direction != depth.direction ||
-                                             depth.step_count > network.step_count);
-  if (depth_wins) {
-    estimate = depth;
-    markEvidence(network, EvidenceSource::kDepth, estimate);
-  } else {
-    estimate = network;
-    if (estimate.detected) markEvidence(depth, EvidenceSource::kNetwork, estimate);
-    // A short stair of the network's (what a ramp, a seat or a shelf gives it) that the depth
-    // confirms nowhere needs the evidence a depth-only one needs: consistent rises and runs, or
-    // a curb's riser and tread. (Longer flights often have an end step off at 2-3 m.)
-    if (have_depth && estimate.detected && estimate.step_count > 0 &&
-        estimate.step_count <= kMaxUnconfirmedSteps && estimate.source != EvidenceSource::kBoth &&
-        !depthStairIsPlausible(estimate, params_)) {
-      const bool gravity = estimate.gravity_aligned;
-      estimate.clear();
-      estimate.gravity_aligned = gravity;
-    }
-  }
+  // Fused: far steps whose nosing cannot be in view are no visible steps of either flight; then
+  // the network's stair unless the depth's is the better one (fuseStairEstimates).
+  fused_network_ = network_estimate_;
+  fused_depth_ = depth_estimate_;
+  dropFarStepsWithNosingOutOfView(observation.intrinsics, observation.target_from_camera,
+                                  fused_network_);
+  dropFarStepsWithNosingOutOfView(observation.intrinsics, observation.target_from_camera,
+                                  fused_depth_);
+  fuseStairEstimates(fused_network_, fused_depth_, have_depth, params_, estimate);
   if (have_depth) findDropOff(observation, estimate);
 }
 

@@ -153,10 +153,17 @@ class StairEvaluation {
       }
       if (options_.verbose) {
         const eval::FrameResult& seen = sources_.seen[s].back();
-        std::printf("          source %s: det %d steps %d of %d dir %s :: %s\n",
+        std::printf("          source %s: det %d steps %d of %d dir %s :: %s | %s\n",
                     surfaceSourceName(eval::kEvaluatedSources[s]), seen.detected, seen.steps,
                     seen.gt_visible_steps, stairDirectionName(estimate.direction),
-                    eval::describeSteps(estimate).c_str());
+                    eval::describeSteps(estimate).c_str(),
+                    eval::stepMatches(frame_, truth, estimate).c_str());
+        if (eval::kEvaluatedSources[s] == SurfaceSource::kFused) {
+          const StairEstimate& inner = source_fusions_[s]->depthEstimate();
+          std::printf("          fused's depth: steps %d dir %s :: %s | %s\n", inner.step_count,
+                      stairDirectionName(inner.direction), eval::describeSteps(inner).c_str(),
+                      eval::stepMatches(frame_, truth, inner).c_str());
+        }
       }
       StairObservation blind = observation;
       blind.clouds = &blind_clouds_;
