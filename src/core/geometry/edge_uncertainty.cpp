@@ -69,14 +69,21 @@ void edgeUncertainties(const StairEstimate& estimate, std::vector<EdgeUncertaint
     const auto combine = [](double a, double b, double c) {
       return std::sqrt(a * a + b * b + c * c);
     };
-    e.nosing = combine(finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
+    e.nosing =
+        combine(kOwnNosingSigmaScale * finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
     e.back = combine(finiteOr(step.back_stddev, 0.0), turn, next_residual);
     // A turned direction moves the sides' ends across as well, by half the tread's depth.
     const double tread_depth =
         std::isfinite(step.run) && step.run > 0.0 ? step.run : finiteOr(step.visible_depth, 0.0);
     const double side_turn = yaw * 0.5 * tread_depth;
-    e.start_side = std::hypot(finiteOr(step.start_side_stddev, 0.0), side_turn);
-    e.end_side = std::hypot(finiteOr(step.end_side_stddev, 0.0), side_turn);
+    // The calibration was measured on sides the depth showed; at the image border the sigma is
+    // of where the view ends, whose error against the true side nothing measures: kept.
+    const auto side_sigma = [&](double own, bool at_border) {
+      const double scale = at_border ? 1.0 : kOwnSideSigmaScale;
+      return std::hypot(scale * finiteOr(own, 0.0), side_turn);
+    };
+    e.start_side = side_sigma(step.start_side_stddev, step.start_side_at_border);
+    e.end_side = side_sigma(step.end_side_stddev, step.end_side_at_border);
   }
 }
 
