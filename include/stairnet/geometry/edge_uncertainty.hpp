@@ -25,7 +25,8 @@ constexpr double kOwnSideSigmaScale = 0.5;
 //   direction, when one bad surface pulled it).
 // - the lattice: nosings lie a run apart; a nosing off the flight's median lattice by r is
 //   known no better than r (a nosing of a merged or misplaced step, a wrong overhang).
-// The back edge (the next nosing) takes the next step's lattice residual.
+// The back edge (treadBack: the next riser's face, or the next nosing) takes the next step's
+// lattice residual.
 struct EdgeUncertainty {
   double nosing = kNotEstimated;
   double back = kNotEstimated;

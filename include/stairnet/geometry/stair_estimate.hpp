@@ -52,6 +52,9 @@ struct StairStepEstimate {
   Plane riser_plane;
   int tread_point_count = 0;
   int riser_point_count = 0;
+  // One-sigma position of the riser plane along its normal (metres); NaN where the riser plane
+  // was not fitted to this frame's points (no riser, or a predicted one).
+  double riser_stddev = kNotEstimated;
   // How far the tread's (riser's) own plane, fitted freely to its points, turns from level
   // (vertical), degrees; NaN where the surface was not seen or its free fit is not defined
   // (depth noise larger than the surface's extent). For the plausibility gate.

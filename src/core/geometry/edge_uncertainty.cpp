@@ -1,5 +1,6 @@
 #include "stairnet/geometry/edge_uncertainty.hpp"
 #include "stairnet/geometry/robust_statistics.hpp"
+#include "stairnet/geometry/tread_back.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -53,25 +54,20 @@ void edgeUncertainties(const StairEstimate& estimate, std::vector<EdgeUncertaint
   out.assign(n, EdgeUncertainty());
   const double yaw = yawUncertainty(estimate);
   const std::vector<double> residuals = latticeResiduals(estimate);
-  const double climb_sign =
-      n >= 2 && estimate.steps[1].nosing_x < estimate.steps[0].nosing_x ? -1.0 : 1.0;
   for (std::size_t i = 0; i < n; ++i) {
     const StairStepEstimate& step = estimate.steps[i];
     EdgeUncertainty& e = out[i];
     e.yaw_rad = yaw;
     const double half_length = 0.5 * finiteOr((step.nosing_end - step.nosing_start).norm(), 0.0);
     const double turn = yaw * half_length;
-    // The next step up the flight: the following one in walking order when ascending.
-    const std::ptrdiff_t next = static_cast<std::ptrdiff_t>(i) + (climb_sign > 0.0 ? 1 : -1);
-    const double next_residual = next >= 0 && next < static_cast<std::ptrdiff_t>(n)
-                                     ? residuals[static_cast<std::size_t>(next)]
-                                     : 0.0;
+    const std::ptrdiff_t next = nextStepUp(estimate, i);
+    const double next_residual = next >= 0 ? residuals[static_cast<std::size_t>(next)] : 0.0;
     const auto combine = [](double a, double b, double c) {
       return std::sqrt(a * a + b * b + c * c);
     };
     e.nosing =
         combine(kOwnNosingSigmaScale * finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
-    e.back = combine(finiteOr(step.back_stddev, 0.0), turn, next_residual);
+    e.back = combine(finiteOr(treadBack(estimate, i).stddev, 0.0), turn, next_residual);
     // A turned direction moves the sides' ends across as well, by half the tread's depth.
     const double tread_depth =
         std::isfinite(step.run) && step.run > 0.0 ? step.run : finiteOr(step.visible_depth, 0.0);

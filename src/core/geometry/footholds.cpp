@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "stairnet/geometry/edge_uncertainty.hpp"
+#include "stairnet/geometry/tread_back.hpp"
 
 namespace stairnet {
 
@@ -61,12 +62,13 @@ void computeFootholds(const StairEstimate& estimate, const FootholdParams& param
     foothold = Foothold();
     foothold.step_index = step.index;
 
-    // The tread's outline: nosing_start -> nosing_end sideways, the run (or what was seen of
-    // the tread) along the climbing direction.
+    // The tread's outline: nosing_start -> nosing_end sideways, along the climbing direction
+    // to the next riser's face where it was measured, else the run (the next nosing) or what
+    // was seen of the tread (treadBack).
     const Eigen::Vector3d along_nosing = step.nosing_end - step.nosing_start;
     const double nosing_length = along_nosing.norm();
     const bool back_known = std::isfinite(step.run) && step.run > 0.0;
-    const double tread_depth = back_known ? step.run : step.visible_depth;
+    const double tread_depth = treadBack(estimate, i).depth;
     if (!(nosing_length > 0.0) || !std::isfinite(nosing_length) || !(tread_depth > 0.0) ||
         !std::isfinite(tread_depth)) {
       continue;

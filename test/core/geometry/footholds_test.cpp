@@ -9,6 +9,7 @@
 #include "geometry_test_stairs.hpp"
 #include "stairnet/geometry/edge_uncertainty.hpp"
 #include "stairnet/geometry/stair_model.hpp"
+#include "stairnet/geometry/tread_back.hpp"
 
 namespace stairnet {
 namespace {
@@ -146,6 +147,70 @@ TEST(Footholds, AHiddenBackEdgeEndsTheRegionAtTheVisiblePartAndFlagsIt) {
   EXPECT_EQ(unknown.status, FootholdStatus::kNoTread);
   EXPECT_FALSE(unknown.has_tread);
   EXPECT_FALSE(unknown.has_region);
+}
+
+// oneStep's step and the step above it: nosing 0.28 further on and 0.17 higher, its riser face
+// `overhang` behind that nosing, fitted (riser_stddev) or not.
+StairEstimate stepBelowARiser(double overhang, double riser_stddev) {
+  StairEstimate estimate = oneStep();
+  StairStepEstimate above = estimate.steps[0];
+  above.index = 1;
+  above.run = kNaN;
+  above.nosing_x = 0.28;
+  above.nosing_start.x() = above.nosing_end.x() = 0.28;
+  above.nosing_start.z() = above.nosing_end.z() = 0.34;
+  above.has_riser = true;
+  above.riser_plane = Plane{-Eigen::Vector3d::UnitX(), 0.28 + overhang};  // x = 0.28 + overhang
+  above.riser_stddev = riser_stddev;
+  estimate.steps.push_back(above);
+  estimate.step_count = 2;
+  return estimate;
+}
+
+TEST(Footholds, TheBackEndsAtTheNextRisersMeasuredFace) {
+  // The face 3 cm behind the next nosing (the overhang), known to 4 mm: the tread ends at the
+  // face, the region 3 cm + 2 sigma before it (the nosing's own error does not enter: the back
+  // is placed where the face was measured).
+  StairEstimate estimate = stepBelowARiser(0.03, 0.004);
+  estimate.steps[0].back_stddev = 0.02;  // the run's: not used once the face is measured
+  const TreadBack back = treadBack(estimate, 0);
+  EXPECT_TRUE(back.from_riser_face);
+  EXPECT_NEAR(back.depth, 0.31, 1e-12);
+  EXPECT_NEAR(back.stddev, 0.004, 1e-12);
+  const Foothold f = footholdOf(estimate);
+  EXPECT_EQ(f.status, FootholdStatus::kOk);
+  EXPECT_NEAR(f.tread_polygon[1].x(), 0.31, 1e-12);
+  expectRegion(f, 0.04, 0.31 - 0.03 - 0.008, -0.45, 0.45);
+  // Walking down the flight the step above comes first: the same face ends the same tread.
+  StairEstimate descending;
+  descending.detected = true;
+  descending.steps = {estimate.steps[1], estimate.steps[0]};
+  const TreadBack down = treadBack(descending, 1);
+  EXPECT_TRUE(down.from_riser_face);
+  EXPECT_NEAR(down.depth, 0.31, 1e-12);
+  EXPECT_FALSE(treadBack(descending, 0).from_riser_face);
+}
+
+TEST(Footholds, WithoutAMeasuredFaceTheBackIsTheNextNosing) {
+  // A riser plane not fitted to points (a predicted step's): the run and its sigma.
+  StairEstimate estimate = stepBelowARiser(0.03, kNaN);
+  estimate.steps[0].back_stddev = 0.005;
+  EXPECT_FALSE(treadBack(estimate, 0).from_riser_face);
+  expectRegion(footholdOf(estimate), 0.04, 0.28 - 0.03 - 0.01, -0.45, 0.45);
+  // No riser above.
+  estimate = stepBelowARiser(0.03, 0.004);
+  estimate.steps[1].has_riser = false;
+  EXPECT_NEAR(treadBack(estimate, 0).depth, 0.28, 1e-12);
+  // A face too far behind the next nosing (or in front of it) is no riser of this step.
+  for (const double overhang : {0.07, -0.02}) {
+    estimate = stepBelowARiser(overhang, 0.004);
+    const TreadBack back = treadBack(estimate, 0);
+    EXPECT_FALSE(back.from_riser_face) << overhang;
+    EXPECT_NEAR(back.depth, 0.28, 1e-12) << overhang;
+  }
+  // A face just in front of the next nosing is used: nearer is the safe side.
+  estimate = stepBelowARiser(-0.005, 0.004);
+  EXPECT_NEAR(treadBack(estimate, 0).depth, 0.275, 1e-12);
 }
 
 TEST(Footholds, TheImageBorderIsNoEdge) {

@@ -130,6 +130,7 @@ void fillStepSurfaces(const StairModelParams& params, const MeasuredSurfaces& su
     const Surface& riser = surfaces.risers[static_cast<std::size_t>(step.riser)];
     out.has_riser = true;
     out.riser_plane = riser.fit.plane;
+    out.riser_stddev = std::hypot(riser.position_stddev, params.min_stddev);
     out.riser_point_count = riser.point_count;
     out.riser_tilt_deg = freeTiltDeg(riser.fit);
     if (riser.low_edge.real() && riser.high_edge.real()) {
