@@ -37,6 +37,17 @@ enum class Implausibility {
   // No surface with a defined free fit is level (treads) or vertical within max_riser_tilt_deg
   // (risers), in a flight of any length: a ramp cut into bands, whatever class they got.
   kNoUprightSurface,
+  // Ascending, the depth in front of the first step shows no floor one rise under its tread,
+  // the rays passing below it: a seat under its arm, a bed under a box (the estimator's depth
+  // check, not findImplausibility).
+  kFirstTreadAboveFloor,
+  // Descending, the depth just past the landing's seen end, towards the robot, drops below the
+  // landing's level: a seat, a bed or a table top beside the robot, not the floor it stands on
+  // (the estimator's depth check).
+  kLandingDropsTowardsRobot,
+  // Neighbouring steps' seen extents along the nosing hardly overlap: two pieces of furniture
+  // side by side (a sofa's arm beside its seat), not treads one behind the other.
+  kStepsSideBySide,
 };
 
 // The largest tilt of a tread seen without its riser in an ascending flight (degrees): a free

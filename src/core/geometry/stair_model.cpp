@@ -8,6 +8,7 @@
 #include "stair_model/flight_measurement.hpp"
 #include "stair_model/nosing_lines.hpp"
 #include "stair_model/observation_points.hpp"
+#include "stair_model/robot_floor_check.hpp"
 #include "stair_model/segmentation_pass.hpp"
 #include "stair_model/step_pairing.hpp"
 #include "stair_model/surface_measurement.hpp"
@@ -166,6 +167,14 @@ void StairModelEstimator::buildModel(const StairObservation& observation, StairE
     s.extender.extend(input, estimate);
   }
   debug_.implausibility = findImplausibility(estimate, params_, observation.risers_labelled);
+  if (debug_.implausibility == Implausibility::kNone) {
+    // The depth where the flight meets the robot's floor (robot_floor_check.hpp).
+    if (stair_passes::firstTreadAboveFloor(observation, estimate)) {
+      debug_.implausibility = Implausibility::kFirstTreadAboveFloor;
+    } else if (stair_passes::landingDropsTowardsRobot(observation, estimate)) {
+      debug_.implausibility = Implausibility::kLandingDropsTowardsRobot;
+    }
+  }
   if (debug_.implausibility != Implausibility::kNone) {
     estimate.clear();
     estimate.gravity_aligned = observation.gravity_aligned;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "stairnet/geometry/stair_model.hpp"
 
@@ -13,6 +14,9 @@ constexpr double kRiseSlack = 0.005;
 // Flights of up to this many steps must not show a riser taller than a rise, nor, descending,
 // a riser alone.
 constexpr std::size_t kMaxShortFlightSteps = 3;
+// Neighbouring steps' seen extents along the nosing overlap by at least this share of the
+// narrower one.
+constexpr double kMinLateralOverlapShare = 0.5;
 
 bool riseWithin(double rise, const StairModelParams& params) {
   return std::isfinite(rise) && rise >= params.min_rise - kRiseSlack &&
@@ -70,6 +74,39 @@ bool noUprightSurface(const StairEstimate& estimate, const StairModelParams& par
   return fitted > 0 && 2 * fitted > seen;
 }
 
+// The step's seen extent along the nosing, in the stair frame (y), low end first.
+std::pair<double, double> lateralExtent(const StairEstimate& estimate,
+                                        const StairStepEstimate& step) {
+  const Eigen::Vector3d lateral = estimate.stair_pose.linear().col(1);
+  const Eigen::Vector3d origin = estimate.stair_pose.translation();
+  const double a = lateral.dot(step.nosing_start - origin);
+  const double b = lateral.dot(step.nosing_end - origin);
+  return {std::min(a, b), std::max(a, b)};
+}
+
+bool sideAtBorder(const StairStepEstimate& step) {
+  return step.start_side_at_border || step.end_side_at_border;
+}
+
+// A flight's steps span the same width: each tread lies behind the one below it, so the seen
+// extents of neighbouring steps overlap along the nosing. Two pieces of furniture a rise apart
+// stand side by side (a sofa's arm beside its seat, a box beside a bed): their extents barely
+// overlap.
+bool stepsSideBySide(const StairEstimate& estimate) {
+  for (std::size_t i = 0; i + 1 < estimate.steps.size(); ++i) {
+    const auto [low_a, high_a] = lateralExtent(estimate, estimate.steps[i]);
+    const auto [low_b, high_b] = lateralExtent(estimate, estimate.steps[i + 1]);
+    if (!std::isfinite(low_a + high_a + low_b + high_b)) continue;
+    // A side at the image border is where the view ends: the step may go on past it, and a
+    // stair frame turned by a poor fit shifts such extents (a descent with both sides cut).
+    if (sideAtBorder(estimate.steps[i]) || sideAtBorder(estimate.steps[i + 1])) continue;
+    const double narrower = std::min(high_a - low_a, high_b - low_b);
+    const double overlap = std::min(high_a, high_b) - std::max(low_a, low_b);
+    if (overlap < kMinLateralOverlapShare * narrower) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
@@ -113,6 +150,7 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
   if (tiltedLanding(estimate)) return Implausibility::kTiltedLanding;
   if (noLevelTread(estimate)) return Implausibility::kNoLevelTread;
   if (noUprightSurface(estimate, params)) return Implausibility::kNoUprightSurface;
+  if (stepsSideBySide(estimate)) return Implausibility::kStepsSideBySide;
   return Implausibility::kNone;
 }
 
@@ -136,6 +174,12 @@ const char* implausibilityName(Implausibility implausibility) {
       return "single step without a level tread";
     case Implausibility::kNoUprightSurface:
       return "no level tread or vertical riser";
+    case Implausibility::kFirstTreadAboveFloor:
+      return "first tread more than a rise above the floor";
+    case Implausibility::kLandingDropsTowardsRobot:
+      return "landing drops towards the robot";
+    case Implausibility::kStepsSideBySide:
+      return "steps side by side";
     case Implausibility::kNone:
       break;
   }
