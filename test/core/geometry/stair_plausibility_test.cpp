@@ -201,6 +201,38 @@ TEST(StairPlausibility, RampBandsOfAnyClassAreRefused) {
   EXPECT_EQ(findImplausibility(stairOf(kUp, mixed), params), Implausibility::kNone);
 }
 
+// Two steps whose nosings span y_a and y_b (stair frame = target frame).
+StairEstimate twoStepsAcross(double a_low, double a_high, double b_low, double b_high) {
+  StairEstimate e = stairOf(
+      kUp, {step(NAN, 0.30, true, false, 0.1, NAN), step(0.18, NAN, true, false, 0.1, NAN)});
+  e.steps[0].nosing_start = Eigen::Vector3d(0.0, a_low, 0.0);
+  e.steps[0].nosing_end = Eigen::Vector3d(0.0, a_high, 0.0);
+  e.steps[1].nosing_start = Eigen::Vector3d(0.3, b_low, 0.18);
+  e.steps[1].nosing_end = Eigen::Vector3d(0.3, b_high, 0.18);
+  return e;
+}
+
+TEST(StairPlausibility, StepsSideBySideAreRefused) {
+  const StairModelParams params;
+  // A sofa's seat (1.6 m wide) and its arm (0.2 m) beside it, 0.18 m higher: the arm's extent
+  // lies past the seat's end.
+  EXPECT_EQ(findImplausibility(twoStepsAcross(-0.8, 0.8, 0.8, 1.0), params, false),
+            Implausibility::kStepsSideBySide);
+  // Overlapping by 40 % of the narrower (0.5 m): two boxes offset sideways.
+  EXPECT_EQ(findImplausibility(twoStepsAcross(-0.5, 0.5, 0.3, 0.8), params, false),
+            Implausibility::kStepsSideBySide);
+  // A flight: the upper tread's mask covers 0.6 m of the lower's 1.0 m.
+  EXPECT_EQ(findImplausibility(twoStepsAcross(-0.5, 0.5, -0.1, 0.5), params, false),
+            Implausibility::kNone);
+  // Overlapping by 60 % of the narrower: kept.
+  EXPECT_EQ(findImplausibility(twoStepsAcross(-0.5, 0.5, 0.2, 0.7), params, false),
+            Implausibility::kNone);
+  // A side at the image border: the step may go on past it, nothing to tell.
+  StairEstimate cut = twoStepsAcross(-0.8, 0.8, 0.8, 1.0);
+  cut.steps[1].end_side_at_border = true;
+  EXPECT_EQ(findImplausibility(cut, params, false), Implausibility::kNone);
+}
+
 TEST(StairPlausibility, NoStairIsNothingToRefuse) {
   EXPECT_EQ(findImplausibility(StairEstimate(), StairModelParams()), Implausibility::kNone);
   EXPECT_STREQ(implausibilityName(Implausibility::kNone), "plausible");
