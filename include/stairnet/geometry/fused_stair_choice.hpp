@@ -5,6 +5,11 @@
 
 namespace stairnet {
 
+// A fused stair of at most this many steps that the depth confirms nowhere may be what a ramp, a
+// seat, a shelf or a landing's edge gives the network: it needs the depth-only evidence, and a
+// drop-off the depth shows past it may replace it.
+constexpr int kMaxUnconfirmedFusedSteps = 3;
+
 // Steps of `chosen` that `other` found at the same place (nosing centres within a sixth of the
 // chosen stair's smaller step dimension, at least 3 cm) become kBoth, the others `own`; the
 // stair's source and confidence follow (docs/stair_model.md, Evidence).

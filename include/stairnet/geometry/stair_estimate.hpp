@@ -132,6 +132,8 @@ struct StairEstimate {
   std::uint32_t stair_id = 0;
 
   void clear();
+  // No stair, but what the frame knew of gravity stays (gravity_aligned).
+  void clearKeepingGravity();
   // Climbing direction (stair frame x) and up (stair frame z) in the estimate's frame.
   Eigen::Vector3d climbDirection() const { return stair_pose.linear().col(0); }
   Eigen::Vector3d up() const { return stair_pose.linear().col(2); }

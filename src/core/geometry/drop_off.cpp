@@ -297,9 +297,7 @@ bool DropOffDetector::detect(const cv::Mat& depth, const PinholeIntrinsics& intr
 
 void fillDropOffEstimate(const DropOff& drop_off, const Eigen::Vector3d& up,
                          StairEstimate& estimate) {
-  const bool gravity_aligned = estimate.gravity_aligned;
-  estimate.clear();
-  estimate.gravity_aligned = gravity_aligned;
+  estimate.clearKeepingGravity();
   if (!drop_off.found) return;
   estimate.detected = true;
   estimate.drop_off = true;

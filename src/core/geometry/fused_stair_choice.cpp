@@ -8,8 +8,6 @@
 namespace stairnet {
 namespace {
 
-constexpr int kMaxUnconfirmedSteps = 3;
-
 // An end step of the network's (the first or the last) that the depth did not find and whose
 // measured rise no stair has: a floor patch labelled tread a few millimetres above the floor.
 // (Inside a flight such a rise is a misplaced nosing, not a step too many.)
@@ -20,12 +18,6 @@ bool hasImpossibleUnconfirmedEndStep(const StairEstimate& marked, const StairMod
   };
   return !marked.steps.empty() &&
          (impossible(marked.steps.front()) || impossible(marked.steps.back()));
-}
-
-void clearKeepingGravity(StairEstimate& estimate) {
-  const bool gravity = estimate.gravity_aligned;
-  estimate.clear();
-  estimate.gravity_aligned = gravity;
 }
 
 }  // namespace
@@ -78,12 +70,12 @@ void fuseStairEstimates(const StairEstimate& network, const StairEstimate& depth
   // a curb's riser and tread. (Longer flights often have an end step off at 2-3 m.) Where it
   // lacks it, a stair the depth found there instead is the better one (at 2-3 m the two
   // flights' nosings may lie more than the evidence match apart).
-  if (have_depth && fused.step_count > 0 && fused.step_count <= kMaxUnconfirmedSteps &&
+  if (have_depth && fused.step_count > 0 && fused.step_count <= kMaxUnconfirmedFusedSteps &&
       fused.source != EvidenceSource::kBoth && !depthStairIsPlausible(fused, params)) {
     if (depth.detected) {
       take_depth();
     } else {
-      clearKeepingGravity(fused);
+      fused.clearKeepingGravity();
     }
   }
 }

@@ -39,6 +39,12 @@ void StairEstimate::clear() {
   steps.swap(kept);
 }
 
+void StairEstimate::clearKeepingGravity() {
+  const bool gravity = gravity_aligned;
+  clear();
+  gravity_aligned = gravity;
+}
+
 StairEstimate transformEstimate(const StairEstimate& estimate,
                                 const Eigen::Isometry3d& new_from_old, bool recompute_distance) {
   StairEstimate result = estimate;

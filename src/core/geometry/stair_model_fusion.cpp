@@ -11,9 +11,6 @@ namespace stairnet {
 namespace {
 
 constexpr double kDepthTreadTiltDeg = 4.0;
-// A stair this short may be a ledge the drop-off explains (as fuseStairEstimates' unconfirmed
-// stairs).
-constexpr int kMaxUnconfirmedSteps = 3;
 constexpr int kMinLevelBandSteps = 3;
 // The depth's flights leave the extension the lowest treads of a descent and the far risers of
 // an ascent, where its pixel count falls short of the surfaces' (extension_support_share).
@@ -160,9 +157,7 @@ bool StairModelFusion::estimateFromDepth(const StairObservation& observation) {
     }
   }
   if (!depthStairIsPlausible(depth_estimate_, params_)) {
-    const bool gravity = depth_estimate_.gravity_aligned;
-    depth_estimate_.clear();
-    depth_estimate_.gravity_aligned = gravity;
+    depth_estimate_.clearKeepingGravity();
   }
   return true;
 }
@@ -210,7 +205,7 @@ void StairModelFusion::estimate(const StairObservation& observation, StairEstima
 
 void StairModelFusion::findDropOff(const StairObservation& observation, StairEstimate& estimate) {
   const bool steps = estimate.detected && estimate.step_count > 0;
-  if (steps && estimate.step_count > kMaxUnconfirmedSteps) return;
+  if (steps && estimate.step_count > kMaxUnconfirmedFusedSteps) return;
   if (!observation.gravity_aligned) return;  // a level floor needs the true up
   const Eigen::Vector3d up = -observation.gravity.normalized();
   if (!drop_off_detector_.detect(*observation.depth, observation.intrinsics,
