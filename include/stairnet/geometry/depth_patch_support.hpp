@@ -58,10 +58,11 @@ class DepthPatchSupport {
 
   // A horizontal patch at `height` (x, y within the limits), seen from above, the surface one
   // `separation` lower its alternative; the on-plane points' heights go to `heights`, their x
-  // on the plane to `fronts` (both optional).
+  // on the plane to `fronts`, and the x on the plane of the rays that pass it (their point
+  // lies behind) to `passing` (all optional).
   Support treadSupport(double height, double x_min, double x_max, double y_min, double y_max,
                        double separation, const Edges& risers, std::vector<float>* heights,
-                       std::vector<float>* fronts) const;
+                       std::vector<float>* fronts, std::vector<float>* passing = nullptr) const;
   // A vertical patch at x = `position` facing downstairs, the surface one `separation` farther
   // its alternative; the on-plane points' x go to `positions` (optional).
   Support riserSupport(double position, double z_min, double z_max, double y_min, double y_max,
@@ -73,7 +74,8 @@ class DepthPatchSupport {
   template <int kNormal, int kAlong>
   Support patchSupport(double position, double facing, double along_min, double along_max,
                        double y_min, double y_max, double separation, const Edges& edges,
-                       std::vector<float>* positions, std::vector<float>* along_hits) const;
+                       std::vector<float>* positions, std::vector<float>* along_hits,
+                       std::vector<float>* along_passes) const;
 
   std::vector<Eigen::Vector3f> rays_;
   Eigen::Vector3f camera_ = Eigen::Vector3f::Zero();

@@ -95,6 +95,7 @@ class FlightExtender {
   DepthPatchSupport patches_;
   std::vector<float> tread_heights_;
   std::vector<float> tread_fronts_;
+  std::vector<float> tread_passes_;
   std::vector<float> riser_positions_;
 };
 

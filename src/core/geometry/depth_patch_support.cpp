@@ -18,12 +18,10 @@ constexpr double kMinViewDistance = 0.03;
 // (y_min, y_max) sideways, seen from the side `facing` (+1: the camera's coordinate kNormal is
 // larger). Its alternative surface lies `separation` farther along kNormal.
 template <int kNormal, int kAlong>
-DepthPatchSupport::Support DepthPatchSupport::patchSupport(double position, double facing,
-                                                           double along_min, double along_max,
-                                                           double y_min, double y_max,
-                                                           double separation, const Edges& edges,
-                                                           std::vector<float>* positions,
-                                                           std::vector<float>* along_hits) const {
+DepthPatchSupport::Support DepthPatchSupport::patchSupport(
+    double position, double facing, double along_min, double along_max, double y_min, double y_max,
+    double separation, const Edges& edges, std::vector<float>* positions,
+    std::vector<float>* along_hits, std::vector<float>* along_passes) const {
   Support support;
   if (!(facing * (camera_[kNormal] - position) > kMinViewDistance)) return support;
   const auto plane = static_cast<float>(position);
@@ -59,6 +57,8 @@ DepthPatchSupport::Support DepthPatchSupport::patchSupport(double position, doub
                            std::abs(point_along - static_cast<float>(edges.high)) <= noise;
       if (positions != nullptr) positions->push_back(camera_[kNormal] + ray[kNormal]);
       if (along_hits != nullptr) along_hits->push_back(along);
+    } else if (along_passes != nullptr) {
+      along_passes->push_back(along);
     }
   }
   return support;
@@ -68,10 +68,11 @@ DepthPatchSupport::Support DepthPatchSupport::treadSupport(double height, double
                                                            double x_max, double y_min, double y_max,
                                                            double separation, const Edges& risers,
                                                            std::vector<float>* heights,
-                                                           std::vector<float>* fronts) const {
+                                                           std::vector<float>* fronts,
+                                                           std::vector<float>* passing) const {
   // Seen from above.
   return patchSupport<2, 0>(height, 1.0, x_min, x_max, y_min, y_max, separation, risers, heights,
-                            fronts);
+                            fronts, passing);
 }
 
 DepthPatchSupport::Support DepthPatchSupport::riserSupport(double position, double z_min,
@@ -80,7 +81,7 @@ DepthPatchSupport::Support DepthPatchSupport::riserSupport(double position, doub
                                                            std::vector<float>* positions) const {
   // Seen from its downstairs side.
   return patchSupport<0, 2>(position, -1.0, z_min, z_max, y_min, y_max, separation, treads,
-                            positions, nullptr);
+                            positions, nullptr, nullptr);
 }
 
 void DepthPatchSupport::sampleRays(const PinholeIntrinsics& intrinsics, const cv::Mat& depth,

@@ -27,9 +27,13 @@ constexpr double kMinBandPixels = 100.0;
 // The nosing must be in the image: samples along it, projected.
 constexpr int kNosingSamples = 9;
 // The prediction is refined from the depth over this many runs in front of the predicted
-// nosing; the tread's front edge is this quantile of its on-plane points along the stair.
+// nosing; the tread's front edge is this quantile of its on-plane points along the stair, or
+// the edge the passing rays place (frontEdge) where that lies behind it.
 constexpr double kSearchRuns = 0.3;
 constexpr double kFrontQuantile = 0.03;
+// At most this share of a tread's on-plane points lies in front of its edge (strays): where more
+// do, the plane goes on there (a floor, with holes), and the quantile stands.
+constexpr double kMaxStrayShare = 0.15;
 // A riser's plane lies this far (metres) behind its nosing at most (the overhang).
 constexpr double kMaxRiserOffset = 0.08;
 constexpr double kMinStddev = 0.002;
@@ -50,6 +54,28 @@ double quantileOf(std::vector<float>& values, double quantile) {
 }
 
 double medianOf(std::vector<float>& values) { return quantileOf(values, 0.5); }
+
+// Where a tread's front edge lies along x: in front of a nosing the rays pass the plane (they
+// meet the step below), behind it they end on it. The edge that the fewest rays contradict (on
+// the plane in front of it, passing it behind it), at an on-plane ray's x; the front-most of
+// equals. A few stray points within the tolerance in front of the nosing (mixed depth at the
+// edge, at a grazing view) are outvoted by the rays that pass there. Sorts both lists.
+double frontEdge(std::vector<float>& on_plane, std::vector<float>& passing) {
+  std::sort(on_plane.begin(), on_plane.end());
+  std::sort(passing.begin(), passing.end());
+  std::size_t best = 0, best_errors = std::numeric_limits<std::size_t>::max();
+  auto pass = passing.begin();
+  for (std::size_t i = 0; i < on_plane.size(); ++i) {
+    while (pass != passing.end() && *pass <= on_plane[i]) ++pass;
+    if (i > kMaxStrayShare * on_plane.size()) break;
+    const std::size_t errors = i + static_cast<std::size_t>(passing.end() - pass);
+    if (errors < best_errors) {
+      best_errors = errors;
+      best = i;
+    }
+  }
+  return on_plane.empty() ? kNotEstimated : on_plane[best];
+}
 
 // Standard error of the median from the median absolute deviation.
 double medianStddev(std::vector<float>& values, double median) {
@@ -114,12 +140,14 @@ bool FlightExtender::refinePrediction(const Flight& flight, double min_points, d
   const double rise = flight.rise, run = flight.run;
   tread_heights_.clear();
   tread_fronts_.clear();
+  tread_passes_.clear();
   const Support wide_tread = patches_.treadSupport(
       height, nosing_x - kSearchRuns * run, nosing_x + (1.0 - kEndMargin) * run, flight.y_min,
-      flight.y_max, rise, Edges(), &tread_heights_, &tread_fronts_);
+      flight.y_max, rise, Edges(), &tread_heights_, &tread_fronts_, &tread_passes_);
   if (wide_tread.on_plane >= min_points) {
     height = medianOf(tread_heights_);
     nosing_x = quantileOf(tread_fronts_, kFrontQuantile);
+    nosing_x = std::max(nosing_x, frontEdge(tread_fronts_, tread_passes_));
   }
   riser_positions_.clear();
   const Support near_riser =

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "stairnet/geometry/depth_patch_support.hpp"
@@ -89,6 +90,23 @@ TEST(DepthPatchSupport, ATreadAboveTheFloorIsReachedButNotSupported) {
       0.2, -0.21, 0.21, -0.21, 0.21, 0.1, DepthPatchSupport::Edges(), nullptr, nullptr);
   EXPECT_EQ(support.candidates, 729);
   EXPECT_EQ(support.on_plane, 0);
+  // The x where each passing ray crosses the plane: 0.8 times its floor point's, so columns
+  // 19-45 cross at 0.8 * (u - 32) / 50.
+  std::vector<float> passing;
+  view.patches.treadSupport(0.2, -0.21, 0.21, -0.21, 0.21, 0.1, DepthPatchSupport::Edges(), nullptr,
+                            nullptr, &passing);
+  ASSERT_EQ(passing.size(), 729u);
+  EXPECT_NEAR(*std::min_element(passing.begin(), passing.end()), 0.8f * -13.0f / 50.0f, 1e-5f);
+  EXPECT_NEAR(*std::max_element(passing.begin(), passing.end()), 0.8f * 13.0f / 50.0f, 1e-5f);
+}
+
+TEST(DepthPatchSupport, RaysEndingOnTheTreadAreNotPassing) {
+  const DownwardView view;
+  std::vector<float> passing;
+  const DepthPatchSupport::Support support = view.patches.treadSupport(
+      0.0, -0.21, 0.21, -0.21, 0.21, 0.1, DepthPatchSupport::Edges(), nullptr, nullptr, &passing);
+  EXPECT_EQ(support.on_plane, 441);
+  EXPECT_TRUE(passing.empty());
 }
 
 TEST(DepthPatchSupport, ATreadBelowTheFloorIsHiddenAndOneAboveTheCameraUnseen) {

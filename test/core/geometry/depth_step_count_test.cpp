@@ -117,5 +117,24 @@ TEST(DepthStepCount, ExtensionFindsTheThinEndStepsOfADepthFlight) {
   EXPECT_NEAR(descent.estimate.mean_run, descent.true_run, 0.01);
 }
 
+TEST(DepthStepCount, LowestTreadsNosingIsWhereTheRaysStartPassingIt) {
+  // Descending from 1.08 m and 1.51 m (scenes 7 and 93): the extension's refinement put the
+  // lowest visible tread's nosing at its on-plane points' front quantile, and a few stray points
+  // 5-10 cm in front of the nosing (of about 60) moved it there: the tread's patch then lay
+  // mostly where the rays pass the plane, and the step was refused. The edge the passing rays
+  // place outvotes them: every visible step counts, the lowest a rise below the one above.
+  for (const int index : {7, 93}) {
+    const DepthCount c = countFromDepth(index);
+    EXPECT_FALSE(c.ascending) << "scene " << index;
+    expectEveryVisibleStep(c, index);
+    const auto& steps = c.estimate.steps;
+    ASSERT_GE(steps.size(), 2u) << "scene " << index;
+    EXPECT_NEAR(steps[steps.size() - 2].height - steps.back().height, c.true_rise, 0.02)
+        << "scene " << index;
+    EXPECT_NEAR(steps[steps.size() - 2].nosing_x - steps.back().nosing_x, c.true_run, 0.03)
+        << "scene " << index;
+  }
+}
+
 }  // namespace
 }  // namespace stairnet
