@@ -19,8 +19,9 @@ void markEvidence(const StairEstimate& other, EvidenceSource own, StairEstimate&
 // plausible or empty; have_depth: the depth could be used at all). The depth's stair replaces
 // the network's where the network has none, climbs the other way, has fewer steps, or ends in a
 // step no stair has (a rise outside min_rise..max_rise) that the depth does not confirm; a
-// short network stair the depth confirms nowhere needs the depth-only evidence, and where it
-// lacks it the depth's stair (if any) stands.
+// short network stair the depth confirms nowhere needs the depth-only evidence (and, ascending,
+// a step showing its riser and its tread; descending, a landing whose free fit is level), and
+// where it lacks it the depth's stair (if any) stands.
 void fuseStairEstimates(const StairEstimate& network, const StairEstimate& depth, bool have_depth,
                         const StairModelParams& params, StairEstimate& fused);
 

@@ -48,6 +48,14 @@ enum class Implausibility {
   // Neighbouring steps' seen extents along the nosing hardly overlap: two pieces of furniture
   // side by side (a sofa's arm beside its seat), not treads one behind the other.
   kStepsSideBySide,
+  // A flight of two or more steps none of whose rises was measured (no two treads' heights, no
+  // riser from a tread up to the next): it shows no height between its steps, as the depth-only
+  // evidence (depthStairIsPlausible) requires; a seat's back and a shelf labelled riser only.
+  kNoRiseMeasured,
+  // A short flight (up to 3 steps) with a rise smaller than the depth's noise at its distance
+  // (kDepthNoisePerM2 times the squared distance): beyond about 4 m a few centimetres between
+  // two patches of one floor are noise, not a step.
+  kRiseWithinDepthNoise,
 };
 
 // The largest tilt of a tread seen without its riser in an ascending flight (degrees): a free
@@ -56,6 +64,9 @@ constexpr double kMaxLevelTreadTiltDeg = 4.0;
 // A tread's free fit farther than this off level measures no tilt of a tread: a vertical face,
 // or a strip so thin (a mask's sliver along a nosing) that its fit turns about its long axis.
 constexpr double kMaxMeasuredTreadTiltDeg = 60.0;
+// One sigma of the depth camera's range noise per square metre of range (the D435i's, as the
+// level bands' and the cloud filter's): a rise below it at its step's distance is not measured.
+constexpr double kDepthNoisePerM2 = 0.003;
 
 // What contradicts the estimate's stair (kNone: nothing, or no stair). Rises are limited by
 // params.min_rise / max_rise. risers_labelled: the frame's labels can show risers (false where

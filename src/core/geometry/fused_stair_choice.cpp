@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "stairnet/geometry/stair_model_fusion.hpp"
+#include "stairnet/geometry/stair_plausibility.hpp"
 
 namespace stairnet {
 namespace {
@@ -18,6 +19,24 @@ bool hasImpossibleUnconfirmedEndStep(const StairEstimate& marked, const StairMod
   };
   return !marked.steps.empty() &&
          (impossible(marked.steps.front()) || impossible(marked.steps.back()));
+}
+
+// Seen from below, a step under the camera shows its riser and its tread: an ascent none of
+// whose steps shows both is a seat's back beside its seat, or a shelf's front and top.
+bool ascentWithoutCompleteStep(const StairEstimate& stair) {
+  return stair.direction == StairDirection::kAscending &&
+         std::none_of(stair.steps.begin(), stair.steps.end(),
+                      [](const StairStepEstimate& s) { return s.has_riser && s.has_tread; });
+}
+
+// Seen from above, the landing the robot looks from is the nearest tread and level (its free
+// fit within kMaxLevelTreadTiltDeg); a sliver at the image's bottom whose fit stands vertical is
+// no landing, and the surface behind it is the landing of a drop-off seen from further back.
+bool descentFromUnlevelLanding(const StairEstimate& stair) {
+  if (stair.direction != StairDirection::kDescending || stair.steps.empty()) return false;
+  const StairStepEstimate& landing = stair.steps.front();
+  return landing.has_tread && !(std::isfinite(landing.tread_tilt_deg) &&
+                                landing.tread_tilt_deg <= kMaxLevelTreadTiltDeg);
 }
 
 }  // namespace
@@ -67,11 +86,14 @@ void fuseStairEstimates(const StairEstimate& network, const StairEstimate& depth
   }
   // A short stair of the network's (what a ramp, a seat or a shelf gives it) that the depth
   // confirms nowhere needs the evidence a depth-only one needs: consistent rises and runs, or
-  // a curb's riser and tread. (Longer flights often have an end step off at 2-3 m.) Where it
+  // a curb's riser and tread; ascending, a step that shows both; descending, a level landing.
+  // (Longer flights often have an end step off at 2-3 m.) Where it
   // lacks it, a stair the depth found there instead is the better one (at 2-3 m the two
   // flights' nosings may lie more than the evidence match apart).
   if (have_depth && fused.step_count > 0 && fused.step_count <= kMaxUnconfirmedFusedSteps &&
-      fused.source != EvidenceSource::kBoth && !depthStairIsPlausible(fused, params)) {
+      fused.source != EvidenceSource::kBoth &&
+      (!depthStairIsPlausible(fused, params) || ascentWithoutCompleteStep(fused) ||
+       descentFromUnlevelLanding(fused))) {
     if (depth.detected) {
       take_depth();
     } else {

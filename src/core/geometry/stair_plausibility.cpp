@@ -107,6 +107,27 @@ bool stepsSideBySide(const StairEstimate& estimate) {
   return false;
 }
 
+// Two or more steps, and not one rise measured among them.
+bool noRiseMeasured(const StairEstimate& estimate) {
+  return estimate.steps.size() >= 2 &&
+         std::none_of(estimate.steps.begin(), estimate.steps.end(),
+                      [](const StairStepEstimate& step) { return std::isfinite(step.rise); });
+}
+
+// A short flight with a rise below the depth's noise at its nosing's horizontal distance from
+// the robot (a lower bound of the camera's range to it, so the noise is not overrated).
+bool riseWithinDepthNoise(const StairEstimate& estimate) {
+  if (estimate.steps.size() > kMaxShortFlightSteps ||
+      !std::isfinite(estimate.distance_to_first_step)) {
+    return false;
+  }
+  return std::any_of(
+      estimate.steps.begin(), estimate.steps.end(), [&](const StairStepEstimate& step) {
+        const double distance = estimate.distance_to_first_step + std::abs(step.nosing_x);
+        return std::isfinite(step.rise) && step.rise < kDepthNoisePerM2 * distance * distance;
+      });
+}
+
 }  // namespace
 
 Implausibility findImplausibility(const StairEstimate& estimate, const StairModelParams& params,
@@ -151,6 +172,8 @@ Implausibility findImplausibility(const StairEstimate& estimate, const StairMode
   if (noLevelTread(estimate)) return Implausibility::kNoLevelTread;
   if (noUprightSurface(estimate, params)) return Implausibility::kNoUprightSurface;
   if (stepsSideBySide(estimate)) return Implausibility::kStepsSideBySide;
+  if (noRiseMeasured(estimate)) return Implausibility::kNoRiseMeasured;
+  if (riseWithinDepthNoise(estimate)) return Implausibility::kRiseWithinDepthNoise;
   return Implausibility::kNone;
 }
 
@@ -180,6 +203,10 @@ const char* implausibilityName(Implausibility implausibility) {
       return "landing drops towards the robot";
     case Implausibility::kStepsSideBySide:
       return "steps side by side";
+    case Implausibility::kNoRiseMeasured:
+      return "no rise measured";
+    case Implausibility::kRiseWithinDepthNoise:
+      return "rise within the depth noise";
     case Implausibility::kNone:
       break;
   }

@@ -172,10 +172,15 @@ NonStairResults evaluateNonStairScenes(unsigned long long seed, int non_stair_co
     const double distance = frame.parameters.camera.distance;
     scoreSources(frame, intrinsics, pipeline, fusions, detection, results,
                  [&](std::size_t s, const StairEstimate& estimate) {
-                   results.drop_offs_right[s] +=
-                       estimate.detected && estimate.drop_off &&
-                       estimate.direction == StairDirection::kDescending &&
-                       std::abs(estimate.distance_to_first_step - distance) <= 0.05;
+                   const bool right = estimate.detected && estimate.drop_off &&
+                                      estimate.direction == StairDirection::kDescending &&
+                                      std::abs(estimate.distance_to_first_step - distance) <= 0.05;
+                   results.drop_offs_right[s] += right;
+                   if (verbose && !right) {
+                     std::printf("top edge %3d at %.2f m, %s wrong: drop-off %d, %s\n", i, distance,
+                                 surfaceSourceName(kEvaluatedSources[s]), estimate.drop_off,
+                                 describeSteps(estimate).c_str());
+                   }
                  });
   }
   return results;

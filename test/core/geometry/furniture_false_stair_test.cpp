@@ -1,12 +1,15 @@
-// Furniture the depth alone took for a stair (stairnet_stair_eval --depth-only --non-stair 1000,
-// seeds 1 and 3) and the depth checks that refuse it, while real flights keep their steps.
+// Furniture the depth alone (stairnet_stair_eval --depth-only --non-stair 1000, seeds 1 and 3)
+// or the demo model took for a stair and the depth checks that refuse it, while real flights
+// keep their steps.
 
 #include <cstdint>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "generated_scene.hpp"
 #include "stairnet/geometry/stair_model_fusion.hpp"
+#include "stairnet/pipeline.hpp"
 #include "stairnet/synth/camera_view.hpp"
 #include "stairnet/synth/non_stair_scenes.hpp"
 #include "stairnet/synth/visible_steps.hpp"
@@ -16,26 +19,46 @@ namespace {
 
 // The evaluator's stream of non-stair scenes (non_stair_eval.cpp).
 constexpr std::uint64_t kNonStairStream = 9;
+const std::string kDemoModel = std::string(STAIRNET_SOURCE_DIR) + "/models/stairnet_v3_demo.onnx";
 
-StairEstimate depthEstimate(const synth::SyntheticFrame& frame,
-                            const PinholeIntrinsics& intrinsics) {
-  const SurfaceClouds none;
+// The stair `source` builds from the frame's depth and these masks' clouds (and lines).
+StairEstimate estimateFrom(const synth::SyntheticFrame& frame, const PinholeIntrinsics& intrinsics,
+                           SurfaceSource source, const Detection& masks) {
   StairObservation observation;
-  observation.clouds = &none;
+  observation.clouds = &masks.clouds;
+  observation.lines = &masks.lines;
+  observation.line_image_size = frame.bgr.size();
   observation.intrinsics = intrinsics;
   observation.target_from_camera = frame.world_from_camera;
   observation.gravity = -Eigen::Vector3d::UnitZ();
   observation.depth = &frame.depth_mm;
   StairModelParams params;
-  params.surface_source = SurfaceSource::kDepth;
+  params.surface_source = source;
   StairModelFusion fusion(params);
   StairEstimate estimate;
   fusion.estimate(observation, estimate);
   return estimate;
 }
 
-StairEstimate nonStairDepthEstimate(std::uint64_t seed, int index) {
-  const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
+StairEstimate depthEstimate(const synth::SyntheticFrame& frame,
+                            const PinholeIntrinsics& intrinsics) {
+  return estimateFrom(frame, intrinsics, SurfaceSource::kDepth, Detection());
+}
+
+// The network source's stair from the demo model's masks and lines.
+StairEstimate networkEstimate(const synth::SyntheticFrame& frame,
+                              const PinholeIntrinsics& intrinsics) {
+  PipelineConfig config;
+  config.model.path = kDemoModel;
+  Pipeline pipeline(config);
+  FrameInput input{frame.bgr, ColorOrder::kBGR, frame.depth_mm, intrinsics};
+  Detection detection;
+  pipeline.process(input, detection);
+  return estimateFrom(frame, intrinsics, SurfaceSource::kNetwork, detection);
+}
+
+synth::SyntheticFrame nonStairFrame(std::uint64_t seed, int index,
+                                    const PinholeIntrinsics& intrinsics) {
   const synth::SceneParameters parameters = synth::sampleNonStairScene(
       synth::deriveSeed(seed, static_cast<std::uint64_t>(index), kNonStairStream), intrinsics);
   EXPECT_EQ(parameters.kind, synth::SceneKind::kFurniture);
@@ -44,7 +67,12 @@ StairEstimate nonStairDepthEstimate(std::uint64_t seed, int index) {
   synth::SyntheticFrame frame;
   generator.render(parameters, stair_from_base * synth::baseFromCamera(parameters.camera),
                    stair_from_base.inverse(), synth::deriveSeed(parameters.seed, 0, 2), frame);
-  return depthEstimate(frame, intrinsics);
+  return frame;
+}
+
+StairEstimate nonStairDepthEstimate(std::uint64_t seed, int index) {
+  const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
+  return depthEstimate(nonStairFrame(seed, index, intrinsics), intrinsics);
 }
 
 TEST(FurnitureFalseStair, ASeatUnderItsArmIsNoFirstStep) {
@@ -61,6 +89,16 @@ TEST(FurnitureFalseStair, ATableTopBesideTheRobotIsNoLanding) {
   // its near end, towards the robot, the rays pass down to the floor: the robot does not stand
   // on it (kLandingDropsTowardsRobot).
   EXPECT_FALSE(nonStairDepthEstimate(3, 408).detected);
+}
+
+TEST(FurnitureFalseStair, ATableTopAtTheImagesBottomIsNoLanding) {
+  // Seed 7, scene 148: the demo model labels two table tops and the floor as three treads of a
+  // descent 3.1 m ahead. The near table top, its landing, ends 0.55 m ahead; 0.2 m past that,
+  // towards the robot, 11 of the 15 probed points lie below the image, and the 4 in view show the
+  // rays passing down to the floor (kLandingDropsTowardsRobot decides on the samples in view).
+  const PinholeIntrinsics intrinsics = synth::d435iColorIntrinsics({640, 480});
+  const StairEstimate estimate = networkEstimate(nonStairFrame(7, 148, intrinsics), intrinsics);
+  EXPECT_FALSE(estimate.detected && estimate.step_count > 0);
 }
 
 TEST(FurnitureFalseStair, RealFlightsKeepTheirSteps) {

@@ -111,5 +111,46 @@ TEST(FusedStairChoice, NetworkEndStepOfImpossibleRiseTheDepthMissesGivesWayToThe
   EXPECT_EQ(fused.step_count, 6);
 }
 
+TEST(FusedStairChoice, UnconfirmedAscentWithoutACompleteStepNeedsTheDepth) {
+  const StairModelParams params;
+  // Seed 4, non-stair scene 168 (demo model): a sofa's seat labelled tread alone and its back
+  // riser alone a rise above and a run behind it; the depth found no stair there.
+  StairEstimate network = flight({0.17, 0.17}, 3.6);
+  network.steps[0].has_riser = false;
+  network.steps[1].has_tread = false;
+  StairEstimate fused;
+  fuseStairEstimates(network, StairEstimate(), true, params, fused);
+  EXPECT_FALSE(fused.detected);
+  // Confirmed by the depth, the same stair stands.
+  fuseStairEstimates(network, flight({0.17, 0.17}, 3.6), true, params, fused);
+  EXPECT_EQ(fused.step_count, 2);
+  // So does an unconfirmed one with a step that shows its riser and its tread.
+  network.steps[0].has_riser = true;
+  fuseStairEstimates(network, StairEstimate(), true, params, fused);
+  EXPECT_EQ(fused.step_count, 2);
+  EXPECT_EQ(fused.source, EvidenceSource::kNetwork);
+}
+
+TEST(FusedStairChoice, UnconfirmedDescentFromAnUnlevelLandingNeedsTheDepth) {
+  const StairModelParams params;
+  // Seed 4, scene 7 (demo model): a descent 1.42 m ahead showing only its top edge. The
+  // network's "landing" is a sliver at the image's bottom whose free fit stands vertical, the
+  // real landing its second step; the depth has no stair (its drop-off comes after).
+  StairEstimate network = flight({0.17, 0.17}, 1.13);
+  network.direction = StairDirection::kDescending;
+  for (StairStepEstimate& s : network.steps) {
+    s.has_riser = false;
+    s.tread_tilt_deg = 0.2;
+  }
+  network.steps[0].tread_tilt_deg = 90.0;
+  StairEstimate fused;
+  fuseStairEstimates(network, StairEstimate(), true, params, fused);
+  EXPECT_FALSE(fused.detected);
+  // A level landing (its free fit within kMaxLevelTreadTiltDeg) and the network's stair stands.
+  network.steps[0].tread_tilt_deg = 0.5;
+  fuseStairEstimates(network, StairEstimate(), true, params, fused);
+  EXPECT_EQ(fused.step_count, 2);
+}
+
 }  // namespace
 }  // namespace stairnet

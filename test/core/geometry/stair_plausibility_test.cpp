@@ -240,5 +240,39 @@ TEST(StairPlausibility, NoStairIsNothingToRefuse) {
   EXPECT_STREQ(implausibilityName(Implausibility::kNoLevelTread), "no level tread");
 }
 
+TEST(StairPlausibility, FlightWithoutAMeasuredRiseIsRefused) {
+  const StairModelParams params;
+  // Seed 5, non-stair scene 88 (demo model): a sofa's back and a bed's headboard labelled riser
+  // alone, 0.33 m apart; no floor under the first and no tread between them measured a rise.
+  const StairEstimate risers = stairOf(
+      kUp, {step(NAN, 0.33, false, true, NAN, 0.197), step(NAN, NAN, false, true, NAN, NAN)});
+  EXPECT_EQ(findImplausibility(risers, params), Implausibility::kNoRiseMeasured);
+  // One rise measured (the first riser's, from the floor) and the same two risers pass.
+  const StairEstimate measured = stairOf(
+      kUp, {step(0.17, 0.33, false, true, NAN, 0.17), step(NAN, NAN, false, true, NAN, NAN)});
+  EXPECT_EQ(findImplausibility(measured, params), Implausibility::kNone);
+}
+
+TEST(StairPlausibility, RiseWithinTheDepthNoiseAtItsDistanceIsRefused) {
+  const StairModelParams params;
+  // Seed 7, non-stair scene 71 (demo model): the floor seen as a landing 6.3 cm above the floor
+  // beyond it, 5.37 m away, where the depth's sigma is 0.003 x 5.37^2 = 8.7 cm.
+  StairEstimate far = stairOf(
+      kDown, {step(0.063, NAN, true, false, 0.4, NAN), step(NAN, 0.20, true, false, 0.0, NAN)});
+  far.distance_to_first_step = 5.37;
+  EXPECT_EQ(findImplausibility(far, params), Implausibility::kRiseWithinDepthNoise);
+  // At 3 m the sigma is 2.7 cm: the same rise is measured.
+  far.distance_to_first_step = 3.0;
+  EXPECT_EQ(findImplausibility(far, params), Implausibility::kNone);
+  // A step's distance is the first nosing's plus its own offset: at 4.3 m the first rise of
+  // 6.3 cm clears the 5.5 cm sigma, a second of 6 cm 0.3 m further does not (6.3 cm there).
+  far.steps[1].rise = 0.06;
+  far.steps[1].nosing_x = -0.3;
+  far.distance_to_first_step = 4.3;
+  EXPECT_EQ(findImplausibility(far, params), Implausibility::kRiseWithinDepthNoise);
+  far.steps[1].nosing_x = 0.0;
+  EXPECT_EQ(findImplausibility(far, params), Implausibility::kNone);
+}
+
 }  // namespace
 }  // namespace stairnet

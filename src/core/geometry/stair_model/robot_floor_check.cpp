@@ -20,8 +20,14 @@ constexpr double kHeightSlack = 0.05;
 // least a third of the samples have depth.
 constexpr double kFartherShare = 0.7;
 
+// Where most of the line lies outside the image (a landing's end near the image's bottom), the
+// samples in view decide, if they are at least this many.
+constexpr int kMinValidSamples = 4;
+
 bool dropsBelow(const LevelProbe& probe) {
-  return probe.valid >= probe.samples / 3 && probe.farther >= kFartherShare * probe.valid;
+  const int in_view = probe.samples - probe.outside;
+  return probe.valid >= std::max(kMinValidSamples, in_view / 3) &&
+         probe.farther >= kFartherShare * probe.valid;
 }
 
 bool usable(const StairObservation& observation, const StairEstimate& estimate) {
