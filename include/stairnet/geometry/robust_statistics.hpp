@@ -31,6 +31,10 @@ double quantile(std::vector<float>& values, double q);
 // The upper median (rank n / 2); `values` is reordered. NaN when empty.
 double upperMedian(std::vector<double>& values);
 
+// The standard deviation of normal values from their median absolute deviation about the upper
+// median (1.4826 MAD); `values` is reordered and overwritten. 0 when empty.
+double madSigma(std::vector<double>& values);
+
 // Median of all pairwise slopes (Theil-Sen) of y over x; NaN with fewer than 2 distinct x.
 double theilSenSlope(const std::vector<double>& x, const std::vector<double>& y,
                      std::vector<double>& scratch);

@@ -71,6 +71,12 @@ struct StairStepEstimate {
   double visible_depth = kNotEstimated;
   // True when a convex stair line contributed to the nosing.
   bool nosing_from_line = false;
+  // How far the frame's tread front edges disagree with its riser faces: the robust spread
+  // (1.4826 MAD) of the overhangs (riser face less tread front edge) of its tread-riser pairs,
+  // metres; NaN with fewer than two pairs. The overhang is one stair's, so a spread is the
+  // masks' edges scattering, which the points' own sigmas do not show (edgeUncertainties adds it
+  // to the nosing's).
+  double overhang_spread = kNotEstimated;
   // The tread's outline edges, for footholds. One-sigma position uncertainties (metres): the
   // nosing along the climbing direction; the back edge (nosing + run when the run is known, so
   // both their errors add; otherwise the tread's visible end); the sides at nosing_start and

@@ -62,12 +62,21 @@ void edgeUncertainties(const StairEstimate& estimate, std::vector<EdgeUncertaint
     const double turn = yaw * half_length;
     const std::ptrdiff_t next = nextStepUp(estimate, i);
     const double next_residual = next >= 0 ? residuals[static_cast<std::size_t>(next)] : 0.0;
-    const auto combine = [](double a, double b, double c) {
-      return std::sqrt(a * a + b * b + c * c);
+    const auto combine = [](double a, double b, double c, double d) {
+      return std::sqrt(a * a + b * b + c * c + d * d);
     };
-    e.nosing =
-        combine(kOwnNosingSigmaScale * finiteOr(step.nosing_stddev, 0.0), turn, residuals[i]);
-    e.back = combine(finiteOr(treadBack(estimate, i).stddev, 0.0), turn, next_residual);
+    // Tread edges that scatter against the riser faces (overhang_spread) place every nosing of
+    // the frame that far off, the ones from a riser less the overhang too: the pairs' median
+    // overhang rests on those edges. A back at the next riser's measured face does not use them.
+    const double spread = finiteOr(step.overhang_spread, 0.0);
+    e.nosing = combine(kOwnNosingSigmaScale * finiteOr(step.nosing_stddev, 0.0), turn, residuals[i],
+                       spread);
+    const TreadBack tread_back = treadBack(estimate, i);
+    const double next_spread =
+        next >= 0 && !tread_back.from_riser_face
+            ? finiteOr(estimate.steps[static_cast<std::size_t>(next)].overhang_spread, 0.0)
+            : 0.0;
+    e.back = combine(finiteOr(tread_back.stddev, 0.0), turn, next_residual, next_spread);
     // A turned direction moves the sides' ends across as well, by half the tread's depth.
     const double tread_depth =
         std::isfinite(step.run) && step.run > 0.0 ? step.run : finiteOr(step.visible_depth, 0.0);

@@ -40,15 +40,6 @@ constexpr double kViewProbeSpacing = 0.05;
 // shows its riser).
 constexpr double kMinViewHeight = 0.03;
 
-// The standard deviation of normal values from their median absolute deviation; `values` is
-// reordered. 0 when empty.
-double robustSigma(std::vector<double>& values) {
-  if (values.empty()) return 0.0;
-  const double middle = upperMedian(values);
-  for (double& value : values) value = std::abs(value - middle);
-  return 1.4826 * upperMedian(values);
-}
-
 // A region nothing could check is withheld, unless it is flagged for a reason already.
 void markNotSeen(Foothold& foothold) {
   if (foothold.status == FootholdStatus::kOk || foothold.status == FootholdStatus::kBackEdgeHidden)
@@ -160,7 +151,7 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
   const bool seen =
       on_plane.size() >= kMinPlanePoints && 2 * on_plane.size() >= static_cast<std::size_t>(valid);
   const double offset = seen ? upperMedian(on_plane) : 0.0;
-  if (seen) sampler.setNoisePerSquareMetre(robustSigma(scaled));
+  if (seen) sampler.setNoisePerSquareMetre(madSigma(scaled));
 
   // The band of the region the depth sees on its plane: the rows across it where a stretch of
   // the line lies on the plane (a descending flight hides each tread's part behind the step
@@ -274,6 +265,11 @@ void checkFoothold(const StairEstimate& estimate, const StairStepEstimate& step,
       back_edges.emplace_back(v0 + 0.5 * front_segment, scan.edge_trim);
   }
   front = std::max(front, trimAtEnds(front_edges, right, right + front_width));
+  if (front > 0.0) {
+    // The region's front lies the nosing's k sigmas behind the nosing plus the margin.
+    const double inset = climb.dot(foothold.region[0] - step.nosing_start) - params.front_margin;
+    front += std::max(0.0, front + inset - kFootholdFrontAgreement);
+  }
   back = std::max(back, trimAtEnds(back_edges, right, right + front_width));
 
   if (front > 0.0 || back > 0.0 || right > 0.0 || left > 0.0)

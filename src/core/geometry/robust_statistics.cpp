@@ -261,4 +261,11 @@ double upperMedian(std::vector<double>& values) {
   return *middle;
 }
 
+double madSigma(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  const double middle = upperMedian(values);
+  for (double& value : values) value = std::abs(value - middle);
+  return 1.4826 * upperMedian(values);
+}
+
 }  // namespace stairnet

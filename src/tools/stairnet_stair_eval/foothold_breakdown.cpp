@@ -147,7 +147,7 @@ void writeFootholdCsvHeader(std::FILE* file) {
                "end_border,visible_depth,tread_points,riser_points,has_tread,has_riser,"
                "from_line,evidence,rise,depth,width,start_slack,end_slack,riser_angle,half_length,"
                "nosing_x,height,steps,mean_run,mean_rise,rise_sd,safe_area,nosing_sigma,back_sigma,"
-               "start_sigma,end_sigma,yaw_sigma,unchecked_depth,unchecked_width\n");
+               "start_sigma,end_sigma,yaw_sigma,unchecked_depth,unchecked_width,overhang_spread\n");
 }
 
 void writeFootholdCsvRow(std::FILE* file, const std::string& source, int scene,
@@ -164,23 +164,23 @@ void writeFootholdCsvRow(std::FILE* file, const std::string& source, int scene,
     const Eigen::Vector3d y = z.cross(x);
     riser_angle = std::atan2(n.dot(y), n.dot(x));
   }
-  std::fprintf(file,
-               "%s,%d,%d,%.4f,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.5f,%.5f,"
-               "%.5f,%.5f,%d,%.5f,%.5f,%d,%.5f,%d,%d,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,"
-               "%.5f,%.5f,%.5f,%d,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f\n",
-               source.c_str(), scene, step.index, range, check.tread, check.on_tread,
-               static_cast<int>(foothold.status), foothold.has_region, check.front_slack,
-               check.back_slack, check.side_slack, check.nosing_error, step.nosing_stddev,
-               check.back_error, step.back_stddev, step.back_at_border, step.run, step.run_stddev,
-               check.start_side_error, step.start_side_stddev, step.start_side_at_border,
-               check.end_side_error, step.end_side_stddev, step.end_side_at_border,
-               step.visible_depth, step.tread_point_count, step.riser_point_count, step.has_tread,
-               step.has_riser, step.nosing_from_line, static_cast<int>(step.source), step.rise,
-               foothold.depth, foothold.width, check.start_side_slack, check.end_side_slack,
-               riser_angle, 0.5 * (step.nosing_end - step.nosing_start).norm(), step.nosing_x,
-               step.height, estimate.step_count, estimate.mean_run, estimate.mean_rise,
-               step.rise_stddev, check.safe_area, sigma.nosing, sigma.back, sigma.start_side,
-               sigma.end_side, sigma.yaw_rad, unchecked.depth, unchecked.width);
+  std::fprintf(
+      file,
+      "%s,%d,%d,%.4f,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.5f,%.5f,"
+      "%.5f,%.5f,%d,%.5f,%.5f,%d,%.5f,%d,%d,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,"
+      "%.5f,%.5f,%.5f,%d,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f,%.5f\n",
+      source.c_str(), scene, step.index, range, check.tread, check.on_tread,
+      static_cast<int>(foothold.status), foothold.has_region, check.front_slack, check.back_slack,
+      check.side_slack, check.nosing_error, step.nosing_stddev, check.back_error, step.back_stddev,
+      step.back_at_border, step.run, step.run_stddev, check.start_side_error,
+      step.start_side_stddev, step.start_side_at_border, check.end_side_error, step.end_side_stddev,
+      step.end_side_at_border, step.visible_depth, step.tread_point_count, step.riser_point_count,
+      step.has_tread, step.has_riser, step.nosing_from_line, static_cast<int>(step.source),
+      step.rise, foothold.depth, foothold.width, check.start_side_slack, check.end_side_slack,
+      riser_angle, 0.5 * (step.nosing_end - step.nosing_start).norm(), step.nosing_x, step.height,
+      estimate.step_count, estimate.mean_run, estimate.mean_rise, step.rise_stddev, check.safe_area,
+      sigma.nosing, sigma.back, sigma.start_side, sigma.end_side, sigma.yaw_rad, unchecked.depth,
+      unchecked.width, step.overhang_spread);
 }
 
 }  // namespace eval

@@ -123,6 +123,61 @@ TEST(EdgeUncertainty, ADescendingFlightsBackEdgeIsTheNosingBeforeItInWalkingOrde
   EXPECT_NEAR(sigmas[0].back, 0.002, 1e-9);
 }
 
+TEST(EdgeUncertainty, TreadEdgesScatteredAgainstTheRiserFacesWidenTheNosingsAndBacks) {
+  // The frame's tread-riser pairs' overhangs spread by 1.5 cm: the tread edges scatter, and
+  // every nosing (a tread edge, or a riser less their median overhang) is known no better; so
+  // is a back edge at the next nosing.
+  StairEstimate estimate = flight(4);
+  for (StairStepEstimate& step : estimate.steps) step.overhang_spread = 0.015;
+  std::vector<EdgeUncertainty> sigmas = sigmasOf(estimate);
+  for (std::size_t i = 0; i < sigmas.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_NEAR(sigmas[i].nosing, std::hypot(0.002, 0.015), 1e-12);
+    // The top step's back is its own (no next nosing).
+    EXPECT_NEAR(sigmas[i].back, i + 1 < sigmas.size() ? std::hypot(0.002, 0.015) : 0.002, 1e-12);
+    EXPECT_NEAR(sigmas[i].start_side, 0.002, 1e-12);
+  }
+  // Agreeing edges (no spread), or fewer than two pairs (NaN): the steps' own sigmas.
+  for (const double spread : {0.0, kNotEstimated}) {
+    for (StairStepEstimate& step : estimate.steps) step.overhang_spread = spread;
+    for (const EdgeUncertainty& e : sigmasOf(estimate)) {
+      EXPECT_NEAR(e.nosing, 0.002, 1e-12);
+      EXPECT_NEAR(e.back, 0.002, 1e-12);
+    }
+  }
+  // A back at the next riser's measured face (2 cm behind the next nosing, 3 mm sigma) rests on
+  // that plane, not on the tread edges: the spread widens the nosings only.
+  for (StairStepEstimate& step : estimate.steps) {
+    step.overhang_spread = 0.015;
+    step.riser_plane.offset = step.nosing_x + 0.02;
+    step.riser_stddev = 0.003;
+  }
+  sigmas = sigmasOf(estimate);
+  EXPECT_NEAR(sigmas[1].nosing, std::hypot(0.002, 0.015), 1e-12);
+  EXPECT_NEAR(sigmas[1].back, 0.003, 1e-12);
+}
+
+TEST(EdgeUncertainty, FootholdsKeepFurtherFromANosingWhoseEdgesDisagree) {
+  StairEstimate estimate = flight(5);
+  std::vector<Foothold> footholds;
+  // Step 1's front: the nosing 0.28 + 0.04 + 2 sigmas, 2 mm agreeing, hypot(2, 10) mm with the
+  // pairs' overhangs 1 cm apart; the back likewise (the next nosing's).
+  estimate.steps[1].overhang_spread = estimate.steps[2].overhang_spread = 0.01;
+  computeFootholds(estimate, FootholdParams(), footholds);
+  const double sigma = std::hypot(0.002, 0.01);
+  EXPECT_NEAR(footholds[1].region[0].x(), 0.32 + 2.0 * sigma, 1e-9);
+  EXPECT_NEAR(footholds[1].region[1].x(), 0.53 - 2.0 * sigma, 1e-9);
+  EXPECT_EQ(footholds[1].status, FootholdStatus::kOk);
+  EXPECT_NEAR(footholds[0].region[0].x(), 0.044, 1e-9);
+  // Edges 4 cm apart: beyond kMaxEdgeStddev, withheld, with the step below whose back edge it
+  // is; step 2 keeps its region.
+  estimate.steps[1].overhang_spread = 0.04;
+  computeFootholds(estimate, FootholdParams(), footholds);
+  EXPECT_EQ(footholds[1].status, FootholdStatus::kUncertain);
+  EXPECT_EQ(footholds[0].status, FootholdStatus::kUncertain);
+  EXPECT_EQ(footholds[2].status, FootholdStatus::kOk);
+}
+
 TEST(EdgeUncertainty, FootholdsWidenByTheCalibratedSigmasAndWithholdTooUncertainEdges) {
   StairEstimate estimate = flight(5);
   std::vector<Foothold> footholds;

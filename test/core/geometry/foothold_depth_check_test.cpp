@@ -183,10 +183,13 @@ TEST(FootholdDepthCheck, TrimsARegionThatOverrunsTheNosing) {
   EXPECT_NEAR(frontX(r.before), kNosingX - 0.01, 1e-9);
   ASSERT_TRUE(r.after.has_region);
   EXPECT_EQ(r.after.status, FootholdStatus::kOk);
-  // Back to the margin behind the true nosing, within the scan's step and lag.
+  // The scan finds the front at the margin behind the true nosing, within its step and lag: 6 cm
+  // or more behind the nosing plus the margin. The depth disagrees with the nosing by that much,
+  // so the front moves in by it less kFootholdFrontAgreement once more.
   const double safe_front = kNosingX + kDefaults.front_margin;
-  EXPECT_GE(frontX(r.after), safe_front);
-  EXPECT_LE(frontX(r.after), safe_front + kMaxLag);
+  const double excess = 0.06 - kFootholdFrontAgreement;
+  EXPECT_GE(frontX(r.after), safe_front + excess);
+  EXPECT_LE(frontX(r.after), safe_front + excess + 2.0 * kMaxLag);
   EXPECT_NEAR(r.after.depth, r.before.region[1].x() - frontX(r.after), 1e-9);
   // The sides were right: untouched.
   EXPECT_NEAR(rightY(r.after), rightY(r.before), 1e-9);
@@ -486,6 +489,8 @@ TEST(FootholdDepthCheck, ARegionRunningOutOfTheImageStopsWhereTheViewDoes) {
 // A region 0.18 m wide whose nosing is turned 0.26 rad against the true one (the direction off
 // by 15 degrees, no riser to measure it): one stretch would find the nosing at its middle and
 // leave the worse end 2.4 cm short; two stretches give the edge's line, trimmed at that end.
+// The depth then disagrees with the nosing by 10 cm there, and the excess over
+// kFootholdFrontAgreement leaves the region too shallow to use.
 TEST(FootholdDepthCheck, ANarrowRegionsTurnedNosingIsTrimmedAtItsWorseEnd) {
   const Camera c = camera();
   StairEstimate estimate = stepEstimate();
@@ -493,19 +498,26 @@ TEST(FootholdDepthCheck, ANarrowRegionsTurnedNosingIsTrimmedAtItsWorseEnd) {
   estimate.steps[0].nosing_end = Eigen::Vector3d(kNosingX - 0.02, 0.15, kRise);
   const Checked r = check(estimate, render(Scene(), c), c);
   ASSERT_NEAR(r.before.width, 0.3 * std::hypot(1.0, 0.08 / 0.3) - 0.12, 1e-9);
-  ASSERT_TRUE(r.after.usable());
-  const double safe_front = kNosingX + kDefaults.front_margin;
-  EXPECT_GE(r.after.region[0].x(), safe_front);
-  EXPECT_GE(r.after.region[3].x(), safe_front);
-  EXPECT_LE(std::min(r.after.region[0].x(), r.after.region[3].x()), safe_front + kMaxLag);
+  EXPECT_FALSE(r.after.usable());
+  if (r.after.has_region) {
+    const double safe_front = kNosingX + kDefaults.front_margin;
+    // At the region's right corner (the side margin inside the end) the nosing is 8.4 cm off.
+    EXPECT_GE(r.after.region[0].x(), safe_front + 0.084 - kFootholdFrontAgreement);
+    EXPECT_GE(r.after.region[3].x(), safe_front);
+  }
 }
 
-// A usable region whose front ends between the true margin and max_lag behind it.
-void expectFrontTrimmedWithin(const Checked& r, double max_lag) {
+// A usable region of a nosing `overrun` in front of the true one (a few centimetres, beyond
+// kFootholdFrontAgreement) whose scan found the front between the true margin and max_lag
+// behind it. The front then moved in by the excess of the scan's front over the nosing plus the
+// margin once more: the scan's is half-way from the nosing plus margin plus agreement.
+void expectFrontTrimmedWithin(const Checked& r, double overrun, double max_lag) {
   ASSERT_TRUE(r.after.usable());
   const double safe_front = kNosingX + kDefaults.front_margin;
-  EXPECT_GE(frontX(r.after), safe_front);
-  EXPECT_LE(frontX(r.after), safe_front + max_lag);
+  const double nosing_front = safe_front - overrun;
+  const double scan_front = 0.5 * (frontX(r.after) + nosing_front + kFootholdFrontAgreement);
+  EXPECT_GE(scan_front, safe_front);
+  EXPECT_LE(scan_front, safe_front + max_lag);
 }
 
 // The tread plane (and the nosing) fitted 1.5 cm above the true tread, the nosing 6 cm in front
@@ -515,25 +527,25 @@ void expectFrontTrimmedWithin(const Checked& r, double max_lag) {
 TEST(FootholdDepthCheck, APlaneFittedAboveTheTreadTrimsToTheTrueNosing) {
   const Camera c = camera();
   expectFrontTrimmedWithin(
-      check(stepEstimate(kNosingX - 0.06, -kHalfWidth, kRise + 0.015), render(Scene(), c), c),
+      check(stepEstimate(kNosingX - 0.06, -kHalfWidth, kRise + 0.015), render(Scene(), c), c), 0.06,
       kMaxLag);
 }
 
 // The nosing turned 0.12 rad against the true one (14 cm in front of it at the right end, 2 cm
 // at the left): each 0.3 m stretch finds the nosing where its middle crosses it, which at the
 // outer stretches' ends lies up to 1.8 cm further in. The line through the stretches' edges
-// trims the front to the true margin at both of the region's ends.
+// trims the front to the true margin at both of the region's ends, and the depth's disagreement
+// with the nosing then by far more than the tread's depth.
 TEST(FootholdDepthCheck, ANosingTurnedAgainstTheTreadIsTrimmedAtItsWorseEnd) {
   const Camera c = camera();
   StairEstimate estimate = stepEstimate();
   estimate.steps[0].nosing_start.x() = kNosingX - 0.14;
   estimate.steps[0].nosing_end.x() = kNosingX - 0.02;
   const Checked r = check(estimate, render(Scene(), c), c);
-  ASSERT_TRUE(r.after.has_region);
-  const double safe_front = kNosingX + kDefaults.front_margin;
-  EXPECT_GE(r.after.region[0].x(), safe_front);
-  EXPECT_GE(r.after.region[3].x(), safe_front);
-  EXPECT_LE(std::min(r.after.region[0].x(), r.after.region[3].x()), safe_front + kMaxLag);
+  // The depth disagrees with the nosing by 14 cm at the worse end: the excess over
+  // kFootholdFrontAgreement leaves nothing of the tread.
+  EXPECT_FALSE(r.after.has_region);
+  EXPECT_EQ(r.after.status, FootholdStatus::kEmpty);
 }
 
 // The sensor drops the pixels at a jump: no depth on the floor within 16 cm of the flight's
@@ -568,7 +580,7 @@ cv::Mat roundedToDisparitySteps(cv::Mat depth, double step_px) {
 void expectFrontsTrimmedWithin(const cv::Mat& depth, const Camera& c, double max_lag) {
   for (const double overrun : {0.05, 0.06, 0.07, 0.08}) {
     SCOPED_TRACE(overrun);
-    expectFrontTrimmedWithin(check(stepEstimate(kNosingX - overrun), depth, c), max_lag);
+    expectFrontTrimmedWithin(check(stepEstimate(kNosingX - overrun), depth, c), overrun, max_lag);
   }
 }
 

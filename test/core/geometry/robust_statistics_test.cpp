@@ -210,3 +210,14 @@ TEST(UpperMedian, TakesRankHalfOfTheValuesAndNanWhenEmpty) {
   std::vector<double> empty;
   EXPECT_TRUE(std::isnan(stairnet::upperMedian(empty)));
 }
+
+TEST(MadSigma, ScalesTheMedianAbsoluteDeviationAboutTheUpperMedian) {
+  // Upper median 4; deviations {3, 1, 1, 0, 5}: their upper median 1, times 1.4826.
+  std::vector<double> values = {1.0, 5.0, 3.0, 4.0, 9.0};
+  EXPECT_DOUBLE_EQ(stairnet::madSigma(values), 1.4826);
+  // Two values: the upper one is the median, deviations {0, d}, upper median d.
+  std::vector<double> two = {0.01, 0.04};
+  EXPECT_NEAR(stairnet::madSigma(two), 1.4826 * 0.03, 1e-15);
+  std::vector<double> empty;
+  EXPECT_EQ(stairnet::madSigma(empty), 0.0);
+}

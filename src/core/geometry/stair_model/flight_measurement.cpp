@@ -86,6 +86,7 @@ void fillStepGeometry(const StairModelParams& params, const Axes& axes, const St
   out.height = step.height - first.height;
   out.nosing_x = step.nosing_x - first.nosing_x;
   out.nosing_from_line = step.nosing_from_line;
+  out.overhang_spread = step.overhang_spread;
   out.nosing_stddev = std::hypot(step.nosing_stddev, min_sd);
   out.start_side_stddev = std::hypot(finiteOr(step.y_low_stddev, 0.0), min_sd);
   out.end_side_stddev = std::hypot(finiteOr(step.y_high_stddev, 0.0), min_sd);

@@ -43,6 +43,8 @@ struct NosingOffsets {
   double overhang = 0.0;
   double overhang_stddev = 0.02;
   double thickness = 0.0;
+  // The pairs' overhangs' robust spread; NaN with fewer than two pairs.
+  double spread = kNotEstimated;
 };
 
 // A surface's lateral (stair-frame y) extent: its edges, or its centre where one is unknown.
@@ -136,6 +138,7 @@ NosingOffsets nosingOffsets(const MeasuredSurfaces& surfaces, const Pairing& pai
   }
   offsets.overhang = overhangs.empty() ? 0.0 : upperMedian(overhangs);
   offsets.thickness = thicknesses.empty() ? 0.0 : upperMedian(thicknesses);
+  if (overhangs.size() >= 2) offsets.spread = madSigma(overhangs);
   return offsets;
 }
 
@@ -212,6 +215,7 @@ void addTreadSteps(const StairObservation& observation, const Axes& axes,
     step.nosing_x = sum / weights;
     step.nosing_stddev = 1.0 / std::sqrt(weights);
     step.nosing_valid = true;
+    step.overhang_spread = offsets.spread;
     setLateral(step, tread);
     if (!std::isfinite(step.width) && step.riser >= 0) {
       setLateral(step, surfaces.risers[static_cast<std::size_t>(step.riser)]);
@@ -259,6 +263,7 @@ void addRiserSteps(const StairModelParams& params, const StairObservation& obser
     step.nosing_x = riser.position - offsets.overhang;
     step.nosing_stddev = std::hypot(riser.position_stddev, offsets.overhang_stddev);
     step.nosing_valid = true;
+    step.overhang_spread = offsets.spread;
     setLateral(step, riser);
     steps.push_back(step);
   }

@@ -106,6 +106,9 @@ struct StepBuild {
   // something nearer): the riser's bottom edge is no foot, so its rise is not measured.
   bool riser_foot_seen = true;
   bool nosing_from_line = false;
+  // The robust spread of the frame's tread-riser pairs' overhangs (NosingOffsets); NaN with
+  // fewer than two pairs.
+  double overhang_spread = kNotEstimated;
   double y_low = 0.0, y_high = 0.0;
   double width = kNotEstimated, width_stddev = kNotEstimated;
   // The lateral edges' uncertainties, and whether each is where the view ends.
