@@ -25,8 +25,11 @@ constexpr double kOwnSideSigmaScale = 0.5;
 //   direction, when one bad surface pulled it).
 // - the lattice: nosings lie a run apart; a nosing off the flight's median lattice by r is
 //   known no better than r (a nosing of a merged or misplaced step, a wrong overhang).
+// - edge evidence: the frame's tread edges scatter against its riser faces by the step's
+//   overhang_spread; every nosing rests on them (a tread edge, or a riser less the pairs'
+//   median overhang), and so does a back edge at the next nosing.
 // The back edge (treadBack: the next riser's face, or the next nosing) takes the next step's
-// lattice residual.
+// lattice residual, and its overhang_spread unless it ends at the measured face.
 struct EdgeUncertainty {
   double nosing = kNotEstimated;
   double back = kNotEstimated;
