@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -106,13 +107,19 @@ class RobustPlaneFitter {
 
  private:
   // |normal . p + offset| of every sample point into residuals_; how many are below `below`.
+  // residuals_nan_ tells whether any is NaN.
   std::size_t sampleResiduals(const Eigen::Vector3f& normal, float offset, float below);
+  // The residuals_' median, the value std::nth_element puts at the middle, from those below
+  // `bound` alone (more than half of them must be; INFINITY: all). Reorders residuals_.
+  float medianResidual(float bound = INFINITY);
 
   PlaneFitParams params_;
   std::mt19937 rng_;
   std::vector<int> sample_;
   std::vector<float> sample_x_, sample_y_, sample_z_;
   std::vector<float> residuals_;
+  bool residuals_nan_ = false;
+  std::vector<float> select_scratch_;
 };
 
 // Least-squares plane through the given points (smallest eigenvector of their covariance);

@@ -24,6 +24,9 @@ EdgeEstimate upperEdge(std::vector<float>& values, double low_fraction = 0.01,
 // Both edges from one scratch copy (two selections instead of four).
 void bothEdges(std::vector<float>& values, EdgeEstimate& lower, EdgeEstimate& upper,
                double low_fraction = 0.01, double high_fraction = 0.04);
+// The same with a scratch buffer the caller keeps between calls (the same edges).
+void bothEdges(std::vector<float>& values, std::vector<float>& scratch, EdgeEstimate& lower,
+               EdgeEstimate& upper, double low_fraction = 0.01, double high_fraction = 0.04);
 
 // Value at quantile q in [0, 1] (nearest rank); `values` is reordered. NaN when empty.
 double quantile(std::vector<float>& values, double q);

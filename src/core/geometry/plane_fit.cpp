@@ -1,4 +1,5 @@
 #include "stairnet/geometry/plane_fit.hpp"
+#include "stairnet/geometry/order_statistic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -173,14 +174,31 @@ std::size_t RobustPlaneFitter::sampleResiduals(const Eigen::Vector3f& normal, fl
   const float* z = sample_z_.data();
   float* residuals = residuals_.data();
   const std::size_t n = residuals_.size();
-  std::size_t count = 0;
+  std::size_t count = 0, nan_count = 0;
   for (std::size_t i = 0; i < n; ++i) {
     // Eigen's order for a 3-vector's dot product: x + (y + z).
     const float residual = std::abs(nx * x[i] + (ny * y[i] + nz * z[i]) + offset);
     residuals[i] = residual;
     count += residual < below ? 1 : 0;
+    nan_count += residual != residual ? 1 : 0;
   }
+  residuals_nan_ = nan_count > 0;
   return count;
+}
+
+float RobustPlaneFitter::medianResidual(float bound) {
+  const std::size_t median_index = residuals_.size() / 2;
+  if (residuals_nan_) {
+    // nth_element's order with NaNs is its own: keep it.
+    std::nth_element(residuals_.begin(),
+                     residuals_.begin() + static_cast<std::ptrdiff_t>(median_index),
+                     residuals_.end());
+    return residuals_[median_index];
+  }
+  // Only the values below a bound that more than half of them are below can be the median.
+  const std::size_t candidates =
+      bound < INFINITY ? keepBelow(residuals_.data(), residuals_.size(), bound) : residuals_.size();
+  return kthSmallest(residuals_.data(), candidates, median_index, select_scratch_);
 }
 
 PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points,
@@ -277,8 +295,7 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     // first (cheap), select only for a hypothesis that wins. Same result, far fewer selects.
     const std::size_t below_best = sampleResiduals(normal_f, offset_f, best_median);
     if (have_best && static_cast<std::ptrdiff_t>(below_best) <= median_index) continue;
-    std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
-    const float median = residuals_[median_index];
+    const float median = medianResidual(have_best ? best_median : INFINITY);
     if (!have_best || median < best_median) {
       have_best = true;
       best = candidate;
@@ -304,11 +321,10 @@ PlaneFitResult RobustPlaneFitter::fit(const std::vector<Eigen::Vector3f>& points
     const Eigen::Vector3f normal_f = plane.normal.cast<float>();
     const auto offset_f = static_cast<float>(plane.offset);
     sampleResiduals(normal_f, offset_f, 0.0f);
-    std::nth_element(residuals_.begin(), residuals_.begin() + median_index, residuals_.end());
-    threshold = static_cast<float>(std::clamp(
-        params_.inlier_sigmas * kMadToSigma * static_cast<double>(residuals_[median_index]),
-        params_.min_inlier_distance,
-        std::max(params_.min_inlier_distance, params_.max_inlier_distance)));
+    threshold = static_cast<float>(
+        std::clamp(params_.inlier_sigmas * kMadToSigma * static_cast<double>(medianResidual()),
+                   params_.min_inlier_distance,
+                   std::max(params_.min_inlier_distance, params_.max_inlier_distance)));
     return [normal_f, offset_f, limit = threshold](const Eigen::Vector3f& p) {
       return std::abs(normal_f.dot(p) + offset_f) <= limit;
     };

@@ -1,4 +1,5 @@
 #include "stairnet/geometry/robust_statistics.hpp"
+#include "stairnet/geometry/order_statistic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,12 +28,23 @@ void twoQuantiles(std::vector<float>& values, double low_fraction, double high_f
   low = *low_it;
 }
 
-// Puts the values of ranks r1 < r2 and of the mirrored ranks n-1-r2 < n-1-r1 in place, as
-// nth_element would, selecting among the tails only: a sample's quantiles bound the tails, one
-// partition moves the values beyond the bounds to the ends, and the selections run on those few
-// percent. Every value is compared exactly, so the ranks' values are the same. False (values
-// only permuted) when the sample's bounds hold too few values: the caller selects on all.
-bool selectTails(std::vector<float>& values, std::size_t r1, std::size_t r2) {
+// Two ranks r1 < r2 of a tail's values (no NaN): the values and `scratch` (room for twice
+// their count) are overwritten.
+void twoRanks(float* tail, std::size_t count, std::size_t r1, std::size_t r2, float* scratch,
+              float& at_r1, float& at_r2) {
+  std::copy(tail, tail + count, scratch);
+  at_r2 = kthSmallest(scratch, count, r2, scratch + count);
+  at_r1 = kthSmallest(tail, count, r1, scratch);
+}
+
+// The values of ranks r1 < r2 and of the mirrored ranks n-1-r2 < n-1-r1 (ranked[0..3] in that
+// order), as nth_element would put them in place, selecting among the tails only: a sample's
+// quantiles bound the tails, one partition moves the values beyond the bounds to the ends, and
+// the selections run on those few percent. Every value is compared exactly, so the ranks'
+// values are the same. False (values only permuted) when the sample's bounds hold too few
+// values: the caller selects on all. After a success the values are overwritten.
+bool selectTails(std::vector<float>& values, std::size_t r1, std::size_t r2,
+                 std::vector<float>& scratch, float ranked[4]) {
   constexpr std::size_t kMinValues = 512;
   constexpr std::size_t kSample = 128;
   const std::size_t n = values.size();
@@ -66,14 +78,14 @@ bool selectTails(std::vector<float>& values, std::size_t r1, std::size_t r2) {
   // The ranks up to r2 lie among the values <= low_bound when more than r2 are (the mirrored
   // ones likewise). NaN, on neither side of a bound, stays in the middle.
   if (low_count <= r2 || high_count <= r2) return false;
-  const auto at = [&](std::size_t rank) {
-    return values.begin() + static_cast<std::ptrdiff_t>(rank);
-  };
-  const std::size_t u1 = n - 1 - r1, u2 = n - 1 - r2;
-  std::nth_element(values.begin(), at(r2), low_end);
-  std::nth_element(values.begin(), at(r1), at(r2));
-  std::nth_element(high_begin, at(u2), values.end());
-  std::nth_element(at(u2 + 1), at(u1), values.end());
+  // The tails hold no NaN: the branch-free selection sees the order nth_element does.
+  const std::size_t high_start = n - high_count;
+  if (scratch.size() < 2 * std::max(low_count, high_count)) {
+    scratch.resize(2 * std::max(low_count, high_count));
+  }
+  twoRanks(values.data(), low_count, r1, r2, scratch.data(), ranked[0], ranked[1]);
+  twoRanks(values.data() + high_start, high_count, n - 1 - r2 - high_start, n - 1 - r1 - high_start,
+           scratch.data(), ranked[2], ranked[3]);
   return true;
 }
 
@@ -106,6 +118,12 @@ EdgeEstimate upperEdge(std::vector<float>& values, double low_fraction, double h
 
 void bothEdges(std::vector<float>& values, EdgeEstimate& lower, EdgeEstimate& upper,
                double low_fraction, double high_fraction) {
+  std::vector<float> scratch;
+  bothEdges(values, scratch, lower, upper, low_fraction, high_fraction);
+}
+
+void bothEdges(std::vector<float>& values, std::vector<float>& scratch, EdgeEstimate& lower,
+               EdgeEstimate& upper, double low_fraction, double high_fraction) {
   lower = EdgeEstimate();
   upper = EdgeEstimate();
   const std::size_t n = values.size();
@@ -118,15 +136,21 @@ void bothEdges(std::vector<float>& values, EdgeEstimate& lower, EdgeEstimate& up
   const std::size_t u1 = n - 1 - r1;  // mirrored ranks from the top
   const std::size_t u2 = n - 1 - r2;
   if (!(r2 < u2)) return;
-  if (!selectTails(values, r1, r2)) {
+  // ranked: the values of ranks r1, r2, u2 and u1.
+  float ranked[4];
+  if (!selectTails(values, r1, r2, scratch, ranked)) {
     // Partition into [0, r2) <= v[r2] <= ... <= v[u2] <= (u2, n).
     std::nth_element(values.begin(), at(r2), values.end());
     std::nth_element(at(r2 + 1), at(u2), values.end());
     std::nth_element(values.begin(), at(r1), at(r2));
     std::nth_element(at(u2 + 1), at(u1), values.end());
+    ranked[0] = values[r1];
+    ranked[1] = values[r2];
+    ranked[2] = values[u2];
+    ranked[3] = values[u1];
   }
-  const double low_a = values[r1], low_b = values[r2];
-  const double high_a = values[u1], high_b = values[u2];
+  const double low_a = ranked[0], low_b = ranked[1];
+  const double high_a = ranked[3], high_b = ranked[2];
   const double gap = static_cast<double>(r2 - r1);
   lower.edge = low_a - (low_b - low_a) / gap * (static_cast<double>(r1) + 0.5);
   lower.band = low_b - low_a;

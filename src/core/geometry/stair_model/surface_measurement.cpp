@@ -129,7 +129,7 @@ PlaneFitResult orient(PlaneFitResult fit, SurfaceClass surface, const FrameGeome
 void SurfaceMeasurer::edgesOf(const std::vector<float>& values, Edge& lower, Edge& upper) {
   edge_values_.assign(values.begin(), values.end());
   EdgeEstimate low, high;
-  bothEdges(edge_values_, low, high);
+  bothEdges(edge_values_, edge_scratch_, low, high);
   const auto to_edge = [](const EdgeEstimate& e) {
     Edge edge;
     edge.valid = e.valid;

@@ -64,6 +64,7 @@ class SurfaceMeasurer {
   RobustPlaneFitter fitter_;
   Reprojection reprojection_;
   std::vector<float> edge_values_;
+  std::vector<float> edge_scratch_;  // bothEdges' tails
   StripEdgeEstimator strip_edges_;
   std::vector<int> merged_indices_;
 };
