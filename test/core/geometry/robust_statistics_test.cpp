@@ -97,8 +97,10 @@ TEST(RobustStatistics, BothEdgesSelectExactlyTheSortedRanks) {
   for (int i = 0; i < 2000; ++i) cases[5].push_back(-0.5f * i);
   cases[5].front() = 1e6f;
   cases[5].back() = -1e6f;
+  // The tails' buffer a caller keeps, reused across the cases' sizes.
+  std::vector<float> tails;
   for (const std::vector<float>& values : cases) {
-    EdgeEstimate expected_lower, expected_upper, lower, upper;
+    EdgeEstimate expected_lower, expected_upper, lower, upper, kept_lower, kept_upper;
     sortedEdges(values, expected_lower, expected_upper);
     std::vector<float> scratch = values;
     bothEdges(scratch, lower, upper);
@@ -107,6 +109,10 @@ TEST(RobustStatistics, BothEdgesSelectExactlyTheSortedRanks) {
     EXPECT_EQ(lower.band, expected_lower.band) << values.size();
     EXPECT_EQ(upper.edge, expected_upper.edge) << values.size();
     EXPECT_EQ(upper.band, expected_upper.band) << values.size();
+    scratch = values;
+    bothEdges(scratch, tails, kept_lower, kept_upper);
+    EXPECT_EQ(kept_lower.edge, expected_lower.edge) << values.size();
+    EXPECT_EQ(kept_upper.edge, expected_upper.edge) << values.size();
   }
 }
 
