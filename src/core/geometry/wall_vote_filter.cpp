@@ -130,17 +130,15 @@ int WallVoteFilter::apply(cv::Mat& votes, const cv::Mat& points, const cv::Mat& 
   }
   low_.assign(count, INFINITY);
   high_.assign(count, -INFINITY);
-  // Each riser's root, found once (no merge follows): the parents become the roots.
   for (std::size_t i = 0; i < count; ++i) {
-    const int root = find(static_cast<int>(i));
-    parent[i] = root;
+    const auto root = static_cast<std::size_t>(find(static_cast<int>(i)));
     const float height = up_camera.dot(risers_[i].point);
-    low_[static_cast<std::size_t>(root)] = std::min(low_[static_cast<std::size_t>(root)], height);
-    high_[static_cast<std::size_t>(root)] = std::max(high_[static_cast<std::size_t>(root)], height);
+    low_[root] = std::min(low_[root], height);
+    high_[root] = std::max(high_[root], height);
   }
   int cleared = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    const auto root = static_cast<std::size_t>(parent[i]);
+    const auto root = static_cast<std::size_t>(find(static_cast<int>(i)));
     if (high_[root] - low_[root] > params_.max_riser_height) {
       votes.at<float>(risers_[i].row, risers_[i].col) = 0.0f;
       ++cleared;
