@@ -38,19 +38,16 @@ void loadPoints(const SurfaceCloud& cloud, const std::vector<cv::Point>& pixels,
   Eigen::Vector3f* points = out.points.data();
   cv::Point* kept_pixels = out.pixels.data();
   std::size_t kept = 0;
-  const int width = intrinsics.width, height = intrinsics.height;
-  // Every point is written and kept only where it is finite and inside the image: no branch
-  // per point (a dropped point is overwritten by the next).
-  const SurfacePoint* const cloud_points = cloud.points.data();
-  const std::size_t count = cloud.points.size();
-  for (std::size_t i = 0; i < count; ++i) {
-    const SurfacePoint& p = cloud_points[i];
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const SurfacePoint& p = cloud.points[i];
     const cv::Point& pixel = pixels[i];
-    const bool finite = std::isfinite(p.x) & std::isfinite(p.y) & std::isfinite(p.z);
-    const bool inside = (pixel.x >= 0) & (pixel.y >= 0) & (pixel.x < width) & (pixel.y < height);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    if (pixel.x < 0 || pixel.y < 0 || pixel.x >= intrinsics.width || pixel.y >= intrinsics.height) {
+      continue;
+    }
     points[kept] = rotation * Eigen::Vector3f(p.x, p.y, p.z) + translation;
     kept_pixels[kept] = pixel;
-    kept += static_cast<std::size_t>(finite & inside);
+    ++kept;
   }
   out.points.resize(kept);
   out.pixels.resize(kept);
